@@ -1,0 +1,322 @@
+"""Load benchmark of the production shape: submit and status calls from concurrent clients.
+
+Starts its own stack on this machine and tears it down at the end (bounded in time):
+
+- a fresh PostgreSQL database ``seakeep_bench_<random>`` on ``--pg`` (trust auth, user postgres,
+  else root), migrated to the head revision, dropped at the end;
+- its own broker queue (``SEAKEEP_QUEUE_NAME=seakeep-bench-<random>``) on ``--redis`` (db 14 by
+  default), its keys deleted at the end;
+- ``seakeep serve --no-worker`` (uvicorn) on a free loopback port and ``--workers`` Celery
+  workers (``seakeep worker --pool solo``), each a process this script started and stops by pid.
+
+Then, for each mode (without and with ``Idempotency-Key``), ``--clients`` asyncio clients
+(httpx.AsyncClient) submit ``--jobs`` distinct tiny Wigley cases (``POST /v1/jobs``), each
+followed by a status call (``GET /v1/jobs/{id}``); with a key every POST is sent a second time
+(a client retry, which must replay the same job). Afterwards every job is polled until it is
+final. Printed: throughput and p50/p99 latency of the submit and status calls, the answers'
+status codes, and the check that no job was lost or doubled (one ``jobs`` row per case body and
+per key, every job succeeded). Measures; never passes or fails.
+
+    .venv/bin/python benchmarks/load.py [--clients 20] [--jobs 200] [--workers 2]
+"""
+from __future__ import annotations
+
+import argparse
+import asyncio
+import copy
+import json
+import os
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import httpx  # noqa: E402
+import psycopg  # noqa: E402
+import redis as redis_lib  # noqa: E402
+
+FINAL = {"succeeded", "failed", "cancelled"}
+
+
+def tiny_wigley(tag: str) -> dict[str, Any]:
+    """The Wigley III example case cut to one speed and four frequencies; ``tag`` names the hull,
+    so that each submission is a distinct case (no reuse of an identical earlier job)."""
+    case = json.loads((ROOT / "examples" / "wigley3-case.json").read_text())
+    case["hull"]["name"] = f"wigley-bench-{tag}"
+    case["conditions"] = {"speeds": [1.085], "headings_deg": [180], "omegas": [3.0, 5.0, 7.0, 9.0]}
+    return case
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+# --- the stack --------------------------------------------------------------------------------
+
+def admin_connection(server: str) -> tuple[psycopg.Connection, str]:
+    errors = []
+    for user in ("postgres", "root"):
+        try:
+            return psycopg.connect(f"postgresql://{user}@{server}/postgres", autocommit=True, connect_timeout=5), user
+        except psycopg.OperationalError as exc:
+            errors.append(f"{user}: {exc}")
+    raise SystemExit(f"PostgreSQL at {server} is not reachable: {'; '.join(errors)}")
+
+
+@dataclass
+class Stack:
+    """The database, queue, API and workers of one run (each torn down by :meth:`close`)."""
+
+    pg_server: str
+    redis_url: str
+    n_workers: int
+    api_workers: int = 1
+    name: str = field(default_factory=lambda: uuid.uuid4().hex[:10])
+    procs: list[subprocess.Popen[bytes]] = field(default_factory=list)
+    logs: Path = field(default_factory=lambda: Path(tempfile.mkdtemp(prefix="seakeep-load-")))
+    database_url: str = ""
+    base: str = ""
+
+    @property
+    def queue(self) -> str:
+        return f"seakeep-bench-{self.name}"
+
+    def env(self) -> dict[str, str]:
+        inherited = {k: v for k, v in os.environ.items() if not k.startswith("SEAKEEP_")}
+        return {**inherited, "PYTHONUNBUFFERED": "1", "SEAKEEP_HOME": str(self.logs / "home"),
+                "SEAKEEP_DATABASE_URL": self.database_url, "SEAKEEP_BROKER_URL": self.redis_url,
+                "SEAKEEP_QUEUE_NAME": self.queue, "SEAKEEP_EMBEDDED_WORKER": "false",
+                "SEAKEEP_LOG_LEVEL": "warning"}
+
+    def start(self) -> str:
+        """Create and migrate the database, start the API and the workers; return an admin key."""
+        from api.auth.keys import create_key
+        from api.db.migrate import upgrade
+        from api.db.session import session_scope
+        from api.settings import Settings
+
+        conn, user = admin_connection(self.pg_server)
+        with conn:
+            conn.execute(f'CREATE DATABASE "seakeep_bench_{self.name}"')
+        self.database_url = f"postgresql+psycopg://{user}@{self.pg_server}/seakeep_bench_{self.name}"
+        upgrade(self.database_url)
+        settings = Settings(home=self.logs / "home", database_url=self.database_url, broker_url=self.redis_url,
+                            queue_name=self.queue, embedded_worker=False)
+        with session_scope(settings) as session:
+            key = create_key(session, "bench", ["jobs:read", "jobs:write"], "load benchmark")
+        port = free_port()
+        self.base = f"http://127.0.0.1:{port}"
+        serve = [sys.executable, "-m", "seakeep.cli", "serve", "--no-worker", "--port", str(port)]
+        if self.api_workers > 1:  # uvicorn's own process manager, same factory
+            serve = [sys.executable, "-m", "uvicorn", "api.app:create_app", "--factory", "--port", str(port),
+                     "--workers", str(self.api_workers), "--log-level", "warning"]
+        self._spawn(serve, "api")
+        for n in range(self.n_workers):
+            self._spawn([sys.executable, "-m", "seakeep.cli", "worker", "--pool", "solo", "--concurrency", "1",
+                         "--loglevel", "warning", "--hostname", f"bench{n}-{self.name}@%h"], f"worker-{n}")
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                if httpx.get(self.base + "/readyz", timeout=2).status_code == 200:
+                    return key
+            except httpx.HTTPError:
+                pass
+            if any(p.poll() is not None for p in self.procs):
+                break
+            time.sleep(0.2)
+        raise SystemExit(f"the API did not become ready; logs in {self.logs}")
+
+    def _spawn(self, argv: list[str], name: str) -> None:
+        log = open(self.logs / f"{name}.log", "ab")  # noqa: SIM115 - lives as long as the process
+        self.procs.append(subprocess.Popen(argv, cwd=ROOT, env=self.env(), stdout=log, stderr=subprocess.STDOUT,
+                                           stdin=subprocess.DEVNULL, start_new_session=True))
+
+    def rows(self, sql: str) -> list[tuple[Any, ...]]:
+        with psycopg.connect(self.database_url.replace("+psycopg", "")) as conn:
+            return conn.execute(sql).fetchall()
+
+    def close(self) -> None:
+        for proc in self.procs:  # only the groups this script started, by pid
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGTERM)
+        for proc in self.procs:
+            try:
+                proc.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+        if self.database_url:
+            from api.db.session import dispose_engines
+
+            dispose_engines()
+            conn, _ = admin_connection(self.pg_server)
+            with conn:
+                conn.execute(f'DROP DATABASE IF EXISTS "seakeep_bench_{self.name}" WITH (FORCE)')
+        client = redis_lib.Redis.from_url(self.redis_url)
+        client.delete(self.queue, f"_kombu.binding.{self.queue}")
+        client.close()
+
+
+# --- the clients ------------------------------------------------------------------------------
+
+@dataclass
+class Calls:
+    """Latencies (s) and status codes of one kind of call."""
+
+    seconds: list[float] = field(default_factory=list)
+    codes: dict[str, int] = field(default_factory=dict)
+
+    def add(self, seconds: float, code: str) -> None:
+        self.seconds.append(seconds)
+        self.codes[code] = self.codes.get(code, 0) + 1
+
+
+async def timed(calls: Calls, request: Any) -> httpx.Response | None:
+    start = time.perf_counter()
+    try:
+        response = await request
+    except httpx.HTTPError as exc:
+        calls.add(time.perf_counter() - start, type(exc).__name__)
+        return None
+    calls.add(time.perf_counter() - start, str(response.status_code))
+    return response
+
+
+async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
+                   deadline: float) -> tuple[Calls, Calls, float, dict[str, str]]:
+    """Submit ``n_jobs`` cases from ``n_clients`` clients, each POST followed by a GET."""
+    post, get = Calls(), Calls()
+    ids: dict[str, str] = {}  # case tag -> job id of its first answer
+    work = asyncio.Queue[int]()
+    for i in range(n_jobs):
+        work.put_nowait(i)
+
+    async def client(http: httpx.AsyncClient) -> None:
+        while not work.empty() and time.monotonic() < deadline:
+            i = work.get_nowait()
+            tag = f"{mode}-{i}"
+            body = tiny_wigley(tag)
+            headers = {"Idempotency-Key": f"bench-{tag}"} if mode == "keyed" else {}
+            response = await timed(post, http.post("/v1/jobs", json=body, headers=headers))
+            if response is None or response.status_code not in (200, 202):
+                continue
+            ids[tag] = response.json()["id"]
+            if mode == "keyed":  # a client retry of the same request: must replay the same job
+                again = await timed(post, http.post("/v1/jobs", json=copy.deepcopy(body), headers=headers))
+                if again is not None and again.status_code in (200, 202) and again.json()["id"] != ids[tag]:
+                    ids[tag + "-retry"] = again.json()["id"]
+            await timed(get, http.get(f"/v1/jobs/{ids[tag]}"))
+
+    limits = httpx.Limits(max_connections=n_clients, max_keepalive_connections=n_clients)
+    async with httpx.AsyncClient(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=60,
+                                 limits=limits) as http:
+        start = time.perf_counter()
+        await asyncio.gather(*(client(http) for _ in range(n_clients)))
+        wall = time.perf_counter() - start
+    return post, get, wall, ids
+
+
+async def wait_final(base: str, key: str, ids: list[str], deadline: float, n_clients: int) -> tuple[Calls, dict[str, str]]:
+    """Poll every job until it is final (or the deadline); its last status per id."""
+    polls, status = Calls(), {i: "?" for i in ids}
+    async with httpx.AsyncClient(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=30) as http:
+        sem = asyncio.Semaphore(n_clients)
+
+        async def poll(job_id: str) -> None:
+            while time.monotonic() < deadline:
+                async with sem:
+                    response = await timed(polls, http.get(f"/v1/jobs/{job_id}"))
+                if response is not None and response.status_code == 200:
+                    status[job_id] = response.json()["status"]
+                    if status[job_id] in FINAL:
+                        return
+                await asyncio.sleep(0.5)
+
+        await asyncio.gather(*(poll(i) for i in ids))
+    return polls, status
+
+
+# --- the report -------------------------------------------------------------------------------
+
+def quantile(values: list[float], q: float) -> float:
+    if not values:
+        return float("nan")
+    if len(values) == 1:
+        return values[0]
+    return statistics.quantiles(values, n=100, method="inclusive")[round(q * 100) - 1]
+
+
+def row(name: str, calls: Calls, wall: float) -> str:
+    codes = " ".join(f"{c}x{n}" for c, n in sorted(calls.codes.items()))
+    return (f"{name:<22} {len(calls.seconds):>6} {len(calls.seconds) / wall:>8.1f} "
+            f"{1000 * quantile(calls.seconds, 0.5):>9.1f} {1000 * quantile(calls.seconds, 0.99):>9.1f} "
+            f"{1000 * max(calls.seconds, default=float('nan')):>9.1f}  {codes}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--clients", type=int, default=20, help="concurrent clients (default %(default)s)")
+    parser.add_argument("--jobs", type=int, default=200, help="distinct cases per mode (default %(default)s)")
+    parser.add_argument("--workers", type=int, default=2, help="Celery workers (default %(default)s)")
+    parser.add_argument("--api-workers", type=int, default=1, help="uvicorn processes (default %(default)s)")
+    parser.add_argument("--modes", default="plain,keyed", help="plain, keyed or both (default %(default)s)")
+    parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
+    parser.add_argument("--redis", default="redis://127.0.0.1:6379/14")
+    parser.add_argument("--time-limit", type=float, default=300.0, help="whole run bound, s (default %(default)s)")
+    args = parser.parse_args(argv)
+
+    deadline = time.monotonic() + args.time_limit
+    stack = Stack(args.pg, args.redis, args.workers, api_workers=args.api_workers)
+    try:
+        key = stack.start()
+        print(f"# {args.clients} clients, {args.jobs} jobs per mode, {args.workers} workers, "
+              f"{args.api_workers} API process(es), {os.cpu_count()} CPUs; logs in {stack.logs}")
+        print(f"{'call':<22} {'n':>6} {'per s':>8} {'p50 ms':>9} {'p99 ms':>9} {'max ms':>9}  status codes")
+        all_ids: dict[str, str] = {}
+        for mode in args.modes.split(","):
+            post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline))
+            all_ids.update({f"{t}": i for t, i in ids.items()})
+            print(row(f"POST /v1/jobs {mode}", post, wall))
+            print(row(f"GET /v1/jobs/{{id}} {mode}", get, wall))
+        start = time.perf_counter()
+        polls, status = asyncio.run(wait_final(stack.base, key, sorted(set(all_ids.values())), deadline,
+                                               args.clients))
+        print(row("GET while draining", polls, max(time.perf_counter() - start, 1e-9)))
+        print(f"# drained in {time.perf_counter() - start:.1f} s")
+        report_integrity(stack, args, all_ids, status)
+    finally:
+        stack.close()
+    return 0
+
+
+def report_integrity(stack: Stack, args: argparse.Namespace, ids: dict[str, str], status: dict[str, str]) -> None:
+    """One job row per case body and per key, each final and succeeded, each with one result."""
+    modes = args.modes.split(",")
+    expected = args.jobs * len(modes)
+    per_name = stack.rows("SELECT spec->'hull'->>'name', count(*) FROM jobs GROUP BY 1")
+    per_key = stack.rows("SELECT idempotency_key, count(*) FROM jobs WHERE idempotency_key IS NOT NULL GROUP BY 1")
+    statuses = dict(stack.rows("SELECT status, count(*) FROM jobs GROUP BY 1"))
+    results = stack.rows("SELECT count(*), count(DISTINCT job_id) FROM results")[0]
+    answered = len([t for t in ids if not t.endswith("-retry")])
+    print(f"# jobs rows {sum(n for _, n in per_name)} for {expected} cases submitted ({answered} answered 200/202); "
+          f"lost (no row) {expected - len(per_name)}; bodies with >1 row {sum(1 for _, n in per_name if n > 1)}; "
+          f"keys with >1 row {sum(1 for _, n in per_key if n > 1)}; retries answered another job "
+          f"{sum(1 for t in ids if t.endswith('-retry'))}")
+    print(f"# statuses {statuses}; results {results[0]} rows for {results[1]} jobs; "
+          f"not final at the end {sum(1 for s in status.values() if s not in FINAL)}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
