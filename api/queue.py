@@ -2,7 +2,8 @@
 
 Called only after the job row is committed. A broker that is down does not fail the request:
 the job stays queued (``enqueued_at`` null) and the sweeper re-sends it; the job's
-``progress_message`` says so.
+``progress_message`` says so, in words that name no host, port or password (clients read it:
+the exception, which does, goes to the log).
 """
 from __future__ import annotations
 
@@ -42,12 +43,18 @@ def _celery(broker_url: str):  # type: ignore[no-untyped-def]
         return app
 
 
+#: Why a send failed, as clients are told (``progress_message``).
+BROKER_UNREACHABLE = "the broker is unreachable"
+
+
 def enqueue(job_id: str, settings: Settings) -> str | None:
-    """Send task ``seakeep.run_job(job_id)`` to ``settings.queue_name``; None on success, else the reason it failed."""
+    """Send task ``seakeep.run_job(job_id)`` to ``settings.queue_name``; None on success, else
+    :data:`BROKER_UNREACHABLE` (the details, which name the broker's host, are logged)."""
     try:
         _celery(settings.broker_url).send_task(TASK_NAME, args=[job_id], queue=settings.queue_name,
                                                  retry=False)
     except Exception as exc:  # noqa: BLE001 - any broker failure leaves the job for the sweeper
-        log.warning("could not send job %s to the broker (%s); the sweeper will re-send it", job_id, exc)
-        return f"{type(exc).__name__}: {exc}"
+        log.warning("could not send job %s to the broker (%s: %s); the sweeper will re-send it",
+                    job_id, type(exc).__name__, exc)
+        return BROKER_UNREACHABLE
     return None

@@ -53,8 +53,11 @@ class Settings(BaseSettings):
     # job execution (read by the worker)
     job_time_limit_s: float = Field(1800.0, gt=0, description="soft time limit of one job, s")
     job_hard_time_limit_s: float = Field(1900.0, gt=0, description="hard time limit of one job, s")
-    heartbeat_interval_s: float = Field(5.0, gt=0, description="worker heartbeat period, s")
-    heartbeat_stale_s: float = Field(60.0, gt=0, description="heartbeat age after which a running job is lost, s")
+    heartbeat_interval_s: float = Field(2.0, gt=0, description="worker heartbeat period, s")
+    heartbeat_stale_s: float = Field(
+        12.0, gt=0, description="heartbeat age after which a running job is lost, s: at least 3 heartbeat "
+        "periods; a worker whose beats are late (a long GIL-holding step, a slow database) by more than "
+        "this loses the job to another worker and stops at its next checkpoint (its result is refused)")
     max_attempts: int = Field(3, ge=1, description="deliveries of a job before it is failed")
     visibility_timeout_s: float = Field(7200.0, gt=0, description="broker visibility timeout, s (> hard limit)")
     requeue_queued_after_s: float | None = Field(
@@ -62,7 +65,11 @@ class Settings(BaseSettings):
         "again (a message the broker lost), s; default max(5 * heartbeat_stale_s, 300)")
     sweep_interval_s: float | None = Field(
         None, gt=0, description="period of the sweeper thread in each worker main process, s; "
-        "default min(heartbeat_stale_s / 2, 30)")
+        "default min(heartbeat_stale_s / 4, 30)")
+    final_write_retry_s: float = Field(
+        300.0, ge=0, description="how long a worker keeps retrying the final write of a job (result + "
+        "status) while the database is unreachable, s (exponential back-off, at most 5 s apart); "
+        "then the job is left to the sweeper")
 
     # idempotency (read by the API and the sweeper)
     idempotency_ttl_s: float = Field(
@@ -88,8 +95,9 @@ class Settings(BaseSettings):
                 "visibility_timeout_s must be greater than job_hard_time_limit_s, or the broker "
                 "re-delivers jobs that are still running"
             )
-        if self.heartbeat_stale_s <= self.heartbeat_interval_s:
-            raise ValueError("heartbeat_stale_s must be greater than heartbeat_interval_s")
+        if self.heartbeat_stale_s < 3 * self.heartbeat_interval_s:
+            raise ValueError("heartbeat_stale_s must be at least 3 * heartbeat_interval_s (one late or lost "
+                             "beat must not make a live job look lost)")
         if self.environment == "production":
             if self.is_embedded_database:
                 raise ValueError("SEAKEEP_DATABASE_URL must point at PostgreSQL in production, not SQLite")

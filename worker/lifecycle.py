@@ -12,6 +12,10 @@ worker, or two sweepers can race without running a job twice or recording two re
   that replaced it.
 - ``succeed``: result row + status + ``finished_at`` in ONE transaction; ``results.job_id``
   is unique, so a second call can never add a second result.
+- ``release_lost``: the worker's parent process saw the pool child running the job die
+  (SIGKILL, out of memory, a crash in native code): the row goes back to ``queued`` at once
+  (or ``failed`` after ``max_attempts``), fenced on the child's ``host/pid``, so the message
+  Celery re-queues is claimed immediately instead of after the heartbeat goes stale.
 
 Functions other than ``claim`` (which takes the caller's session, per the service
 contract) open their own ``api.db.session.session_scope``.
@@ -38,7 +42,8 @@ def lost_error(attempts: int) -> dict[str, Any]:
     return {
         "type": problem_type("worker-lost"),
         "title": "Worker lost",
-        "detail": f"the job was attempted {attempts} times and the worker was lost each time",
+        "detail": f"the worker running the job died on each of its {attempts} attempts (killed, out of "
+                  "memory or crashed); it is not tried again",
     }
 
 
@@ -200,3 +205,33 @@ def _finish(job_id: str, status: str, attempt: int | None, settings: Settings | 
     if changed != 1:
         log.warning("job %s: not marked %s (row not owned by attempt %s)", job_id, status, attempt)
     return changed == 1
+
+
+def release_lost(job_id: str, worker: str, settings: Settings | None = None) -> str | None:
+    """The pool child ``worker`` (``host/pid``) died while running job ``job_id``: queue the
+    job again now (``failed`` with :func:`lost_error` once it has had ``max_attempts``,
+    ``cancelled`` if that was asked). Returns the new status, or None when the row is not
+    that child's running job any more (it finished first, or another run holds it)."""
+    now = utcnow()
+    with session_scope(settings) as session:
+        job = session.execute(
+            select(Job).where(*_owned(job_id, None, worker)).with_for_update()
+        ).scalar_one_or_none()
+        if job is None:
+            return None
+        if job.cancel_requested:
+            values = _finish_values("cancelled", now, progress_message="cancelled (worker lost)")
+        elif job.attempts >= job.max_attempts:
+            values = _finish_values("failed", now, error=lost_error(job.attempts))
+        else:
+            values = {"status": "queued", "enqueued_at": now,
+                      "progress_message": f"worker {worker} died; queued again"}
+        changed = session.execute(
+            update(Job).where(*_owned(job_id, job.attempts, worker)).values(**values)
+            .execution_options(synchronize_session=False)
+        ).rowcount
+    if changed != 1:
+        return None
+    log.warning("job %s: worker %s died at attempt %d: %s", job_id, worker, job.attempts,
+                values["status"])
+    return str(values["status"])

@@ -21,6 +21,19 @@ setup needs no Celery beat):
   waiting in a backlog is re-sent with an exponential back-off (each interval as long as
   the job had been queued at its last send, capped at ``MAX_RESEND_INTERVAL_S``), so a
   backlog of N jobs does not grow by N messages on every pass.
+- a Redis broker that was **reset** (restarted without persistence, or restarted at all:
+  ``worker.broker_reset``) lost the messages of queued jobs: every queued job is re-sent in
+  the same pass (counted in ``resent_queued``).
+
+How fast a lost worker's job runs again (defaults: heartbeat every 2 s, stale after 12 s,
+a pass every 3 s): at most stale + one pass + the pickup, about 15 s, with an idle worker
+(docs/OPERATIONS.md). When the *pool child* dies but the worker's main process lives, the
+main process re-queues the job at once (``worker.lifecycle.release_lost``).
+
+After a pass that could not reach the database, the stale rule waits ``heartbeat_stale_s``
+of reachable passes (:class:`SweeperThread`): during a database outage every worker's
+heartbeat fails too, and a job whose worker is alive (retrying its final write) must not be
+taken for lost the moment the database is back.
 
 Every change is a conditional UPDATE on the values just read, so concurrent sweepers (one
 per worker) change each row once; sending happens after the commit. A message sent twice
@@ -37,6 +50,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import time
 from datetime import datetime, timedelta
 from typing import Any
 
@@ -46,6 +60,7 @@ from api.db.models import Job, utcnow
 from api.db.session import session_scope
 from api.jobs.idempotency import delete_expired as delete_expired_idempotency_keys
 from api.settings import Settings
+from worker import broker_reset
 from worker.celery_app import RUN_JOB_TASK
 from worker.lifecycle import lost_error
 from worker.runner import time_limit_error
@@ -95,16 +110,17 @@ def resend_due(settings: Settings, now: datetime, enqueued_at: datetime,
 
 def sweep_interval_s(settings: Settings) -> float:
     """Period of the sweeper thread in a worker, s: ``Settings.sweep_interval_s``, or
-    min(heartbeat_stale_s / 2, 30 s) when unset (a lost job is seen within 1.5 staleness)."""
+    min(heartbeat_stale_s / 4, 30 s) when unset (a lost job is seen within 1.25 staleness)."""
     if settings.sweep_interval_s is not None:
         return float(settings.sweep_interval_s)
-    return min(settings.heartbeat_stale_s / 2.0, 30.0)
+    return min(settings.heartbeat_stale_s / 4.0, 30.0)
 
 
-def sweep(settings: Settings, send: Any | None = None) -> dict[str, int]:
+def sweep(settings: Settings, send: Any | None = None, *, stale_rule: bool = True) -> dict[str, int]:
     """One pass over the jobs table; returns how many jobs each rule changed.
 
     ``send(job_id)`` enqueues a job (default: ``seakeep.run_job`` on the settings' broker).
+    ``stale_rule=False`` leaves running jobs alone (just after a database outage).
     """
     now = utcnow()
     stale_before = now - timedelta(seconds=settings.heartbeat_stale_s)
@@ -115,9 +131,10 @@ def sweep(settings: Settings, send: Any | None = None) -> dict[str, int]:
     counts = {"requeued_stale": 0, "failed_lost": 0, "cancelled": 0,
               "failed_time_limit": 0, "resent_queued": 0}
     to_send: list[str] = []
+    reset = broker_reset.check(settings)
 
     with session_scope(settings) as session:
-        lost = session.execute(
+        lost = [] if not stale_rule else session.execute(
             select(Job).where(Job.status == "running",
                               or_(Job.heartbeat_at < stale_before, Job.heartbeat_at.is_(None)))
             .limit(BATCH).with_for_update(skip_locked=True)
@@ -164,10 +181,16 @@ def sweep(settings: Settings, send: Any | None = None) -> dict[str, int]:
                    or_(Job.enqueued_at < queued_before,
                        Job.enqueued_at.is_(None) & (Job.created_at < unsent_before)))
         ).all()
+        if reset is not None:  # every queued job: its message may be gone with the broker's data
+            waiting = session.execute(
+                select(Job.id, Job.enqueued_at, Job.created_at, Job.started_at, Job.attempts,
+                       Job.cancel_requested)
+                .where(Job.status == "queued", Job.enqueued_at.is_not(None))
+            ).all() + [job for job in waiting if job.enqueued_at is None]
         due = [job for job in waiting
-               if job.enqueued_at is None or job.cancel_requested
+               if job.enqueued_at is None or job.cancel_requested or reset is not None
                or resend_due(settings, now, job.enqueued_at, job.started_at or job.created_at)]
-        for job in due[:BATCH]:
+        for job in due if reset is not None else due[:BATCH]:
             seen = (Job.id == job.id, Job.status == "queued", Job.attempts == job.attempts,
                     Job.enqueued_at == job.enqueued_at if job.enqueued_at is not None
                     else Job.enqueued_at.is_(None))
@@ -178,14 +201,19 @@ def sweep(settings: Settings, send: Any | None = None) -> dict[str, int]:
                 counts["resent_queued"] += 1
                 to_send.append(job.id)
                 log.warning("job %s: %s: sent", job.id, "never sent" if job.enqueued_at is None
+                            else "broker reset" if reset is not None
                             else f"queued since {job.enqueued_at} and not picked up")
 
     sender = send or _broker_sender(settings)
+    unsent = 0
     for job_id in to_send:
         try:
             sender(job_id)
         except Exception:  # noqa: BLE001 - the next pass re-sends (enqueued_at is old again)
-            log.exception("job %s: could not be sent to the broker", job_id)
+            unsent += 1
+            log.warning("job %s: could not be sent to the broker", job_id, exc_info=True)
+    if reset is not None and not unsent:
+        reset.done()  # else the lock expires and a later pass re-sends them all again
     expired = delete_expired_idempotency_keys(settings, now)
     if expired:
         log.info("deleted %d idempotency key(s) older than %g s", expired, settings.idempotency_ttl_s)
@@ -220,13 +248,21 @@ class SweeperThread(threading.Thread):
         self._stop_event = threading.Event()
 
     def run(self) -> None:
+        reachable_since: float | None = float("-inf")  # monotonic: since the database answers
         while not self._stop_event.wait(self.interval_s):
+            started = time.monotonic()
+            if reachable_since is None:
+                reachable_since = started
+            # after an outage, give the live workers' heartbeats a staleness period to resume
+            stale_rule = started - reachable_since >= self.settings.heartbeat_stale_s
             try:
-                counts = sweep(self.settings)
+                counts = sweep(self.settings, stale_rule=stale_rule)
                 if any(counts.values()):
                     log.info("sweep: %s", counts)
-            except Exception:  # noqa: BLE001 - keep sweeping; the database may come back
-                log.exception("sweep failed")
+            except Exception as exc:  # noqa: BLE001 - keep sweeping; the database may come back
+                reachable_since = None
+                log.warning("sweep failed (%s); the stale rule waits %g s once it passes again",
+                            type(exc).__name__, self.settings.heartbeat_stale_s, exc_info=True)
 
     def stop(self) -> None:
         self._stop_event.set()

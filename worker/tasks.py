@@ -8,10 +8,20 @@
    row alive: a background thread beats every ``heartbeat_interval_s``, and the pipeline's
    progress checkpoints write progress (throttled) and stop the run when cancellation was
    requested;
-3. store the outcome (result + status in one transaction), fenced by the attempt number.
+3. store the outcome (result + status in one transaction), fenced by the attempt number;
+   while the database is unreachable the write is retried with back-off for up to
+   ``Settings.final_write_retry_s`` (:func:`retry_while_unavailable`), so a finished run's
+   result survives a database restart.
+
+The attempt number is the run's fencing token: a run that lost its claim (its heartbeats
+were late by more than ``heartbeat_stale_s`` and the sweeper gave the job to another worker)
+learns it at its next heartbeat, stops at its next checkpoint, and its result write is
+refused. A beat later than one period is logged with how late it was (a long step holding
+the GIL, a slow database), so the staleness can be sized against what was seen.
 
 Hooks: each worker main process runs the sweeper in a thread (``worker_ready``); each
-forked pool child drops the database connections inherited from its parent.
+forked pool child drops the database connections inherited from its parent; when a pool
+child dies mid-job, the main process re-queues its job at once (:class:`JobRequest`).
 """
 from __future__ import annotations
 
@@ -23,9 +33,11 @@ import threading
 import time
 from typing import Any
 
+from billiard.exceptions import WorkerLostError
 from celery import Task, shared_task, signals
 from celery.worker.request import Request
 
+from api.db.session import is_unavailable
 from api.settings import Settings, get_settings
 from worker import lifecycle
 from worker.celery_app import RUN_JOB_TASK
@@ -43,6 +55,9 @@ MAX_RESULT_BYTES = 64 * MIB
 #: Least time between two progress writes from checkpoints, s (the heartbeat thread
 #: writes the latest progress anyway; this only bounds the write rate of fast loops).
 PROGRESS_WRITE_INTERVAL_S = 0.5
+
+#: First and longest pause between two tries of the final write while the database is down, s.
+RETRY_FIRST_S, RETRY_MAX_S = 0.5, 5.0
 
 
 def worker_name() -> str:
@@ -86,15 +101,26 @@ class JobReporter:
         try:
             stop = lifecycle.heartbeat(self.job_id, fraction, message, attempt=self.attempt,
                                        settings=self.settings)
-        except Exception:  # noqa: BLE001 - a lost beat is retried; staleness is the sweeper's call
-            log.exception("job %s: heartbeat failed", self.job_id)
+        except Exception as exc:  # noqa: BLE001 - a lost beat is retried; staleness is the sweeper's call
+            if is_unavailable(exc):
+                log.warning("job %s: heartbeat failed: the database is unreachable (%s)",
+                            self.job_id, type(exc).__name__)
+            else:
+                log.exception("job %s: heartbeat failed", self.job_id)
             return
         if stop:
             self.stop_requested.set()
 
     def _beat(self) -> None:
-        while not self._done.wait(self.settings.heartbeat_interval_s):
+        interval = self.settings.heartbeat_interval_s
+        last = time.monotonic()
+        while not self._done.wait(interval):
             self._write(*self._latest)
+            now = time.monotonic()
+            if now - last > 2 * interval:  # the GIL or the database held this beat back
+                log.warning("job %s: heartbeat %.1f s late (stale after %g s)", self.job_id,
+                            now - last - interval, self.settings.heartbeat_stale_s)
+            last = now
 
     def __call__(self, fraction: float, message: str) -> None:
         from worker.pipeline import Cancelled
@@ -129,28 +155,59 @@ def execute_job(job_id: str, settings: Settings | None = None,
     return record(job_id, attempt, outcome, settings)
 
 
+def retry_while_unavailable(write: Any, settings: Settings, what: str) -> Any:
+    """``write()``, tried again while the database is unreachable (:func:`is_unavailable`):
+    back-off from ``RETRY_FIRST_S`` doubling to ``RETRY_MAX_S``, for at most
+    ``settings.final_write_retry_s``; then (or on any other error) the error is raised."""
+    deadline = time.monotonic() + settings.final_write_retry_s
+    pause = RETRY_FIRST_S
+    tries = 1
+    while True:
+        try:
+            result = write()
+        except Exception as exc:
+            if not is_unavailable(exc) or time.monotonic() + pause > deadline:
+                raise
+            log.warning("%s: the database is unreachable (%s); try %d again in %.1f s",
+                        what, type(exc).__name__, tries + 1, pause)
+            time.sleep(pause)
+            pause = min(2 * pause, RETRY_MAX_S)
+            tries += 1
+            continue
+        if tries > 1:
+            log.info("%s: written at try %d", what, tries)
+        return result
+
+
 def record(job_id: str, attempt: int, outcome: Outcome, settings: Settings) -> str:
     """Store ``outcome`` in the job row (fenced by ``attempt``); returns the status.
 
-    A result that cannot be stored (larger than ``MAX_RESULT_BYTES``, or any error while
+    A database that is unreachable is waited for (:func:`retry_while_unavailable`). A result
+    that cannot be stored otherwise (larger than ``MAX_RESULT_BYTES``, or any error while
     storing it) fails the job with "the result could not be stored: ..." instead of leaving
     the row running (which the sweeper would retry and finally call "worker lost").
     """
     try:
-        if outcome.status == "succeeded":
-            assert outcome.document is not None
-            size = len(json.dumps(outcome.document, separators=(",", ":"), allow_nan=False))
-            if size > MAX_RESULT_BYTES:
-                raise ResultTooLarge(f"the result document is {size / MIB:.1f} MiB, more than the "
-                                     f"{MAX_RESULT_BYTES / MIB:g} MiB a result may have; "
-                                     "ask for fewer frequencies, headings, speeds or sea states")
-            stored = lifecycle.succeed(job_id, outcome.document, attempt=attempt, settings=settings)
-        elif outcome.status == "cancelled":
-            stored = lifecycle.cancelled(job_id, attempt=attempt, settings=settings)
-        else:
-            stored = lifecycle.fail(job_id, outcome.error or {}, attempt=attempt, settings=settings)
+        return retry_while_unavailable(lambda: _record_once(job_id, attempt, outcome, settings),
+                                       settings, f"job {job_id}: attempt {attempt}: final write")
     except Exception as exc:  # noqa: BLE001 - any failure to store ends the job, clearly
         return _record_storage_failure(job_id, attempt, exc, settings)
+
+
+def _record_once(job_id: str, attempt: int, outcome: Outcome, settings: Settings) -> str:
+    """One try of :func:`record`'s write (``ResultTooLarge`` or a database error raise)."""
+    if outcome.status == "succeeded":
+        assert outcome.document is not None
+        size = len(json.dumps(outcome.document, separators=(",", ":"), allow_nan=False))
+        if size > MAX_RESULT_BYTES:
+            raise ResultTooLarge(f"the result document is {size / MIB:.1f} MiB, more than the "
+                                 f"{MAX_RESULT_BYTES / MIB:g} MiB a result may have; "
+                                 "ask for fewer frequencies, headings, speeds or sea states")
+        stored = lifecycle.succeed(job_id, outcome.document, attempt=attempt, settings=settings)
+    elif outcome.status == "cancelled":
+        stored = lifecycle.cancelled(job_id, attempt=attempt, settings=settings)
+    else:
+        stored = lifecycle.fail(job_id, outcome.error or {}, attempt=attempt, settings=settings)
     log.info("job %s: attempt %d %s%s", job_id, attempt, outcome.status,
              "" if stored else " (not recorded: the row has moved on)")
     return outcome.status if stored else "skipped"
@@ -161,6 +218,11 @@ class ResultTooLarge(Exception):
 
 
 def _record_storage_failure(job_id: str, attempt: int, exc: Exception, settings: Settings) -> str:
+    if is_unavailable(exc):  # still down after final_write_retry_s: the sweeper runs it again
+        log.error("job %s: attempt %d: the database stayed unreachable for %g s; outcome lost, "
+                  "the job runs again once its heartbeat is stale", job_id, attempt,
+                  settings.final_write_retry_s)
+        return "skipped"
     if isinstance(exc, ResultTooLarge):
         log.warning("job %s: attempt %d: %s", job_id, attempt, exc)
         detail = f"the result could not be stored: {exc}"
@@ -191,11 +253,26 @@ def fail_after_hard_time_limit(job_id: str, pid: int | None, settings: Settings)
 
 class JobRequest(Request):
     """Request class of ``seakeep.run_job``: a hard time limit (the prefork pool killed the
-    child) still ends the job as failed, with the same clear error as the soft limit.
+    child) still ends the job as failed, with the same clear error as the soft limit; a
+    child that died mid-job (SIGKILL, out of memory, a native crash) has its job queued again
+    at once (``lifecycle.release_lost``; ``failed`` after ``max_attempts``) before Celery
+    re-queues the message (``task_reject_on_worker_lost``), which is then claimed at once
+    rather than ignored until the heartbeat goes stale.
 
     Runs in the worker's parent process, which knows the killed child's pid
     (``worker_pid``) but not the attempt it claimed; hence the fence by worker name.
     """
+
+    def on_failure(self, exc_info: Any, send_failed_event: bool = True,
+                   return_ok: bool = False) -> None:
+        exc = getattr(exc_info.exception, "exc", exc_info.exception)  # ExceptionWithTraceback
+        if isinstance(exc, WorkerLostError) and self.args and self.worker_pid is not None:
+            try:
+                lifecycle.release_lost(str(self.args[0]), f"{socket.gethostname()}/{self.worker_pid}",
+                                       get_settings())
+            except Exception:  # noqa: BLE001 - the sweeper re-queues it later (stale heartbeat)
+                log.exception("job %s: could not be re-queued after its worker died", self.args[0])
+        super().on_failure(exc_info, send_failed_event=send_failed_event, return_ok=return_ok)
 
     def on_timeout(self, soft: bool, timeout: float) -> None:
         if not soft and self.args:

@@ -12,7 +12,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import Engine, create_engine, event
+from sqlalchemy import Engine, create_engine, event, exc as sa_exc
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -20,6 +20,8 @@ from api.settings import Settings, get_settings
 
 #: Milliseconds a SQLite writer waits for the other process's lock before failing.
 SQLITE_BUSY_TIMEOUT_MS = 15_000
+#: Seconds to wait for a PostgreSQL connection (unless the URL sets ``connect_timeout``).
+PG_CONNECT_TIMEOUT_S = 5
 
 
 def _sqlite_pragmas(dbapi_conn: Any, _record: Any) -> None:
@@ -41,7 +43,11 @@ def make_engine(url: str) -> Engine:
         )
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
-    return create_engine(url, pool_pre_ping=True)
+    connect_args: dict[str, Any] = {}
+    if parsed.get_backend_name() == "postgresql" and "connect_timeout" not in parsed.query:
+        # a database host that vanished (no RST) must not hang a request or a worker for minutes
+        connect_args["connect_timeout"] = PG_CONNECT_TIMEOUT_S
+    return create_engine(url, pool_pre_ping=True, connect_args=connect_args)
 
 
 _ENGINES: dict[str, Engine] = {}
@@ -83,6 +89,18 @@ def session_scope(settings: Settings | None = None) -> Iterator[Session]:
     """A session on the settings' database, committed on success, rolled back on error."""
     with transaction(get_sessionmaker(settings)) as session:
         yield session
+
+
+def is_unavailable(exc: BaseException) -> bool:
+    """True when ``exc`` says the database cannot be reached or used right now (server down or
+    restarting, connection dropped, pool exhausted, SQLite locked), not that the statement is
+    wrong: the cases that are answered 503 by the API and retried by the worker."""
+    if isinstance(exc, sa_exc.TimeoutError):  # no pooled connection within pool_timeout
+        return True
+    if isinstance(exc, sa_exc.DBAPIError):
+        return exc.connection_invalidated or isinstance(
+            exc, (sa_exc.OperationalError, sa_exc.InterfaceError))
+    return False
 
 
 def dispose_engines(close: bool = True) -> None:

@@ -85,8 +85,8 @@ def test_sweeper_periods_are_settings_with_derived_defaults(monkeypatch: pytest.
 
     s = Settings(heartbeat_stale_s=100.0)
     assert (s.requeue_queued_after_s, s.sweep_interval_s) == (None, None)
-    # unset: 5 stale periods (at least 5 min) and half a stale period (at most 30 s)
-    assert (requeue_queued_after_s(s), sweep_interval_s(s)) == (500.0, 30.0)
+    # unset: 5 stale periods (at least 5 min) and a quarter of a stale period (at most 30 s)
+    assert (requeue_queued_after_s(s), sweep_interval_s(s)) == (500.0, 25.0)
     monkeypatch.setenv("SEAKEEP_REQUEUE_QUEUED_AFTER_S", "42")
     monkeypatch.setenv("SEAKEEP_SWEEP_INTERVAL_S", "1.5")
     s = Settings()

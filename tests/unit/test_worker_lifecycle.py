@@ -208,7 +208,8 @@ def test_sweeper_requeues_a_stale_running_job_then_fails_it_after_max_attempts(s
     assert counts["failed_lost"] == 1 and sent == [job_id]  # not sent a second time
     job = row(settings, job_id)
     assert job.status == "failed"
-    assert job.error["detail"] == "the job was attempted 2 times and the worker was lost each time"
+    assert job.error["detail"] == ("the worker running the job died on each of its 2 attempts (killed, out of "
+                                "memory or crashed); it is not tried again")
     assert row(settings, fresh).status == "queued"  # a job just enqueued is not touched
 
 
@@ -327,4 +328,5 @@ def test_a_redelivery_after_the_last_attempt_was_lost_fails_the_job_instead_of_r
         assert lifecycle.claim(session, job_id, "host-c/3", settings=settings) is None
     job = row(settings, job_id)
     assert (job.status, job.attempts) == ("failed", 2)
-    assert job.error["detail"] == "the job was attempted 2 times and the worker was lost each time"
+    assert job.error["detail"] == ("the worker running the job died on each of its 2 attempts (killed, out of "
+                                "memory or crashed); it is not tried again")
