@@ -33,6 +33,25 @@ __all__ = [
 ]
 
 
+#: Relative round-off of geometric comparisons: heights and half-breadths closer than
+#: ``ROUND_OFF * max(Lpp, depth)`` are the same (:func:`length_tolerance`). A station whose
+#: deck edge is at the draft up to round-off (z = 0.9999999999999999 with draft 1 m) is at
+#: the draft, whether the waterline came from the draft or from the draft and trim.
+ROUND_OFF = 1e-9
+
+
+def length_tolerance(lpp: float, stations: Sequence["Station"]) -> float:
+    """Tolerance (m) of height and half-breadth comparisons: ``ROUND_OFF * max(Lpp, depth)``.
+
+    ``depth`` is the hull's height from the lowest keel point to the highest deck edge (m);
+    non-finite inputs give 0 (the validation refuses them with their own message).
+    """
+    z = [v for st in stations for v in (st.z[:1].tolist() + st.z[-1:].tolist()) if math.isfinite(v)]
+    depth = (max(z) - min(z)) if z else 0.0
+    scale = max(abs(lpp) if math.isfinite(lpp) else 0.0, depth)
+    return ROUND_OFF * scale
+
+
 def _fmt(value: float) -> str:
     """Short number for messages: 12.5, 0.1875, 1.2e-05."""
     return f"{value:.6g}"
@@ -141,6 +160,11 @@ class Hull:
     def n_stations(self) -> int:
         return len(self.stations)
 
+    @cached_property
+    def tolerance(self) -> float:
+        """Round-off tolerance of height comparisons (m), :func:`length_tolerance`."""
+        return length_tolerance(self.lpp, self.stations)
+
     def waterline_z(self, x: float | np.ndarray | None = None) -> float | np.ndarray:
         """Local calm waterline height above base (m) at ``x`` (m from the AP; default: stations)."""
         xx = self.x if x is None else np.asarray(x, dtype=float)
@@ -179,7 +203,7 @@ class Hull:
         """
         s = self.stations[i]
         zw = self.waterline_z(s.x) if waterline is None else float(waterline)
-        return _clip_contour(s.y, s.z, zw)
+        return _clip_contour(s.y, s.z, zw, self.tolerance)
 
     def wetted_contours(
         self, waterline: float | np.ndarray | None = None, *, relative: bool = True
@@ -202,7 +226,7 @@ class Hull:
         zw = self._waterlines(waterline)
         out = []
         for s, w in zip(self.stations, zw):
-            y, z = _clip_contour(s.y, s.z, float(w))
+            y, z = _clip_contour(s.y, s.z, float(w), self.tolerance)
             out.append((y, z - w if relative else z))
         return out
 
@@ -303,11 +327,17 @@ class Hull:
 
 
 # ---------------------------------------------------------------------- contour helpers
-def _clip_contour(y: np.ndarray, z: np.ndarray, zw: float) -> tuple[np.ndarray, np.ndarray]:
-    """Part of a contour (z non-decreasing) below the level ``zw``, ending on it."""
-    k = int(np.searchsorted(z, zw, side="left"))  # points strictly below the waterline
-    if k == 0:
+def _clip_contour(y: np.ndarray, z: np.ndarray, zw: float, tol: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Part of a contour (z non-decreasing) below the level ``zw``, ending on it.
+
+    A point within ``tol`` (m) of the level is on it: it becomes the last point, at exactly
+    ``zw`` (no sliver segment of round-off length, no deck edge "below" the waterline by 1e-16).
+    """
+    k = int(np.searchsorted(z, zw - tol, side="left"))  # points below the waterline by more than tol
+    if k == 0:  # the keel is at or above the waterline: dry
         return np.empty(0), np.empty(0)
+    if k < len(z) and z[k] <= zw + tol:   # a point on the waterline (up to round-off)
+        return y[: k + 1].copy(), np.append(z[:k], zw)
     if k == len(z):
         return y.copy(), z.copy()
     z0, z1 = z[k - 1], z[k]
@@ -433,9 +463,13 @@ def build_hull(
 
     Checks (each failure raises :class:`HullError` with the JSON pointer of the bad field):
     finite numbers; lpp > 0, draft > 0; at least 3 stations, strictly increasing x; at least
-    3 points per station, y >= 0, z non-decreasing keel -> deck; the waterline below the
-    deck at every station; a positive waterline breadth and immersed area somewhere; only
-    end stations dry at the draft (those are listed in ``warnings``).
+    3 points per station, y >= 0, z non-decreasing keel -> deck; no station contour folding
+    back on itself (:func:`_check_folds`); the waterline below the deck at every station; a
+    positive waterline breadth and immersed area somewhere; only end stations dry at the
+    draft (those are listed in ``warnings``). Heights and half-breadths are compared with the
+    round-off tolerance :func:`length_tolerance` (a deck edge at the draft up to round-off is
+    at the draft; y = -1e-17 is 0). Keel points listed outboard-then-inboard at the keel
+    height are put in order from the centreline, with a warning.
     """
     stations = tuple(stations)
     for key, value in (("lpp", lpp), ("draft", draft), ("trim", trim)):
@@ -450,8 +484,11 @@ def build_hull(
             join_pointer(pointer, "stations"),
             f"a hull needs at least 3 stations (got {len(stations)})",
         )
+    tol = length_tolerance(lpp, stations)
+    checked, warnings = [], []
     for i, s in enumerate(stations):
-        _check_station(i, s, pointer)
+        s = _check_station(i, s, pointer, tol, warnings)
+        checked.append(s)
         if i and s.x <= stations[i - 1].x:
             raise HullError(
                 join_pointer(pointer, "stations", i, "x"),
@@ -459,18 +496,19 @@ def build_hull(
                 f"(x = {_fmt(stations[i - 1].x)} m): stations must be listed from aft to forward "
                 "with strictly increasing x",
             )
+    stations = tuple(checked)
     hull = Hull(name, lpp, draft, trim, stations)
     zw = np.asarray(hull.waterline_z())
     what = "draft" if trim == 0 else "waterline (draft and trim)"
     bad_field = "draft" if trim == 0 else "trim"
     for i, s in enumerate(stations):
-        if zw[i] > s.deck_z:
+        if zw[i] > s.deck_z + tol:
             raise HullError(
                 join_pointer(pointer, bad_field),
                 f"the {what} is above the deck at station {i} (x = {_fmt(s.x)} m): "
                 f"waterline z = {_fmt(zw[i])} m, deck edge z = {_fmt(s.deck_z)} m",
             )
-    dry = np.array([s.keel_z >= w for s, w in zip(stations, zw)])
+    dry = np.array([s.keel_z >= w - tol for s, w in zip(stations, zw)])
     if dry.all():
         raise HullError(
             join_pointer(pointer, "draft"),
@@ -486,7 +524,6 @@ def build_hull(
         )
     wet_idx = np.flatnonzero(~dry)
     first, last = wet_idx[0], wet_idx[-1]
-    warnings = []
     for i in np.flatnonzero(dry):
         s = stations[i]
         if first < i < last:
@@ -503,7 +540,9 @@ def build_hull(
     return Hull(name, lpp, draft, trim, stations, tuple(warnings))
 
 
-def _check_station(i: int, s: Station, pointer: str) -> None:
+def _check_station(i: int, s: Station, pointer: str, tol: float, warnings: list[str]) -> Station:
+    """Check one station; return it with round-off repaired (y >= -tol clipped to 0, z
+    decreasing by at most tol made non-decreasing) and its keel points put in order."""
     sp = join_pointer(pointer, "stations", i)
     where = f"station {i} (x = {_fmt(s.x)} m)" if math.isfinite(s.x) else f"station {i}"
     if not math.isfinite(s.x):
@@ -522,7 +561,7 @@ def _check_station(i: int, s: Station, pointer: str) -> None:
             join_pointer(sp, "offsets", j),
             f"{where}: point {j} must have finite half-breadth and height (got y = {s.y[j]}, z = {s.z[j]})",
         )
-    neg = s.y < 0
+    neg = s.y < -tol
     if neg.any():
         j = int(np.flatnonzero(neg)[0])
         raise HullError(
@@ -530,7 +569,7 @@ def _check_station(i: int, s: Station, pointer: str) -> None:
             f"{where}: half-breadth must not be negative (point {j} y = {_fmt(s.y[j])} m); "
             "give the port half contour, y >= 0",
         )
-    dec = np.diff(s.z) < 0
+    dec = np.diff(s.z) < -tol
     if dec.any():
         j = int(np.flatnonzero(dec)[0]) + 1
         raise HullError(
@@ -538,6 +577,52 @@ def _check_station(i: int, s: Station, pointer: str) -> None:
             f"{where}: z must not decrease from keel to deck (point {j} z = {_fmt(s.z[j])} m "
             f"is below point {j - 1} z = {_fmt(s.z[j - 1])} m)",
         )
+    y, z = np.maximum(s.y, 0.0), np.maximum.accumulate(s.z)
+    _check_folds(y, z, tol, join_pointer(sp, "offsets"), where)
+    keel = np.flatnonzero(z <= z[0] + tol)[-1] + 1   # the points at the keel height
+    order = np.argsort(y[:keel], kind="stable")
+    if np.any(order != np.arange(keel)):
+        warnings.append(
+            f"{where}: the keel points at z = {_fmt(z[0])} m were listed outboard-then-inboard "
+            "(as a deck-to-keel listing sorted by height gives), a contour folded back along the "
+            "bottom: put in order from the centreline outboard"
+        )
+        y = np.concatenate([y[:keel][order], y[keel:]])
+        z = np.concatenate([np.full(keel, z[0]), z[keel:]])
+    if np.array_equal(y, s.y) and np.array_equal(z, s.z):
+        return s
+    return Station(s.x, y, z)
+
+
+def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: str, where: str) -> None:
+    """Refuse a contour that doubles back on itself along a horizontal run of points.
+
+    With z non-decreasing, two segments can only overlap or cross where several consecutive
+    points share one height (to ``tol``): along such a run the half-breadth must go one way,
+    outboard or inboard. A run that turns back (out then in, or in then out) lays the contour
+    over itself: a folded, self-intersecting section with no inside. The run at the keel
+    height is put in order by :func:`_check_station` instead (it starts at the centreline).
+    """
+    n = len(z)
+    j = int(np.flatnonzero(z <= z[0] + tol)[-1]) + 1   # skip the keel run
+    while j < n:
+        k = j
+        while k + 1 < n and z[k + 1] - z[j] <= tol:
+            k += 1
+        steps = np.diff(y[j : k + 1])
+        moving = np.flatnonzero(np.abs(steps) > tol)      # zero-length steps go neither way
+        signs = np.sign(steps[moving])
+        back = moving[signs != signs[0]] if moving.size else moving
+        if back.size:
+            turn = j + int(back[0]) + 1
+            raise HullError(
+                join_pointer(pointer, turn),
+                f"{where}: the contour folds back on itself at z = {_fmt(z[j])} m: point {turn} "
+                f"(y = {_fmt(y[turn])} m) turns back {'inboard' if signs[0] > 0 else 'outboard'} along the "
+                f"horizontal run of points {j}..{k}, over the contour already drawn (a self-intersecting "
+                "section). List the offsets in order along the girth from keel to deck",
+            )
+        j = k + 1
 
 
 # ---------------------------------------------------------------------- JSON form
