@@ -1,6 +1,8 @@
 # seakeep service image: the API (`seakeep serve`), workers (`seakeep worker`) and the one-shot
 # `seakeep migrate` all run from it (see docker-compose.yml).
-FROM python:3.11-slim
+# Pinned to the patch release the test suite and scripts/lock.sh ran on (a version tag: no
+# digest is recorded here, none was looked up); requirements.lock is for this Python.
+FROM python:3.11.7-slim-bookworm
 
 ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
@@ -9,6 +11,10 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     SEAKEEP_HOME=/data
 
 WORKDIR /app
+# The exact versions first (their own layer, cached while only the code changes), installed
+# without resolving: nothing unpinned enters the image. scripts/lock.sh regenerates the lock.
+COPY requirements.lock /app/
+RUN pip install --no-deps -r requirements.lock
 # Only what the package is built from (.dockerignore keeps .venv, .seakeep, tests out too).
 COPY pyproject.toml README.md /app/
 COPY solver /app/solver
@@ -17,7 +23,8 @@ COPY worker /app/worker
 COPY seakeep /app/seakeep
 COPY migrations /app/migrations
 COPY openapi /app/openapi
-RUN pip install . \
+RUN pip install --no-deps . \
+    && pip check \
     && useradd --system --create-home --uid 10001 seakeep \
     && mkdir -p /data && chown seakeep /data
 
