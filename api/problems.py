@@ -9,7 +9,10 @@ body, or ``{"parameter", "detail"}`` for query/path/header parameters):
   words a naval architect reads: "draft must be greater than 0 m (got -1)");
 - Starlette ``HTTPException`` (404 unknown route, 405, ...);
 - ``solver.errors.SolverError`` (422 with the solver's pointer: geometry semantics);
-- anything else -> 500 without internals.
+- the database unreachable (server down or restarting, pool exhausted:
+  ``api.db.session.is_unavailable``) -> 503 ``database-unavailable`` with ``Retry-After``; the
+  next request after it is back succeeds (the pool's pre-ping drops dead connections);
+- anything else -> 500 without internals (the exception, which may name hosts, is logged).
 """
 from __future__ import annotations
 
@@ -21,6 +24,8 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from sqlalchemy.exc import DBAPIError
+from sqlalchemy.exc import TimeoutError as PoolTimeout
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from solver.errors import SolverError, join_pointer
@@ -29,6 +34,8 @@ log = logging.getLogger("seakeep.api")
 
 MEDIA_TYPE = "application/problem+json"
 TYPE_BASE = "urn:seakeep:problem:"
+#: Seconds a client is told to wait (``Retry-After``) while the database is unavailable.
+DATABASE_RETRY_AFTER_S = 5
 
 #: Words and units for field names, used in validation messages.
 FIELD_WORDS: dict[str, tuple[str, str]] = {
@@ -380,8 +387,25 @@ def install(app: FastAPI) -> None:
         problem = Problem(exc.status_code, detail, slug=slug, headers=headers)
         return problem_response(problem, request.url.path)
 
+    @app.exception_handler(DBAPIError)
+    @app.exception_handler(PoolTimeout)
+    async def _database(request: Request, exc: Exception) -> JSONResponse:
+        return problem_response(server_problem(request, exc), request.url.path)
+
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
-        log.exception("unhandled error on %s %s", request.method, request.url.path)
-        problem = Problem(500, "an internal error occurred; it has been logged", slug="internal-error")
-        return problem_response(problem, request.url.path)
+        return problem_response(server_problem(request, exc), request.url.path)
+
+
+def server_problem(request: Request, exc: Exception) -> Problem:
+    """503 when the database is unavailable (logged in one line: an outage is not a bug), else
+    the 500 of an unexpected error (logged with its traceback). Neither says more to the client."""
+    from api.db.session import is_unavailable
+
+    if is_unavailable(exc):
+        log.warning("database unavailable on %s %s: %s", request.method, request.url.path,
+                    str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        return Problem(503, "the database is unavailable; retry in a few seconds", slug="database-unavailable",
+                       title="Service Unavailable", headers={"Retry-After": str(DATABASE_RETRY_AFTER_S)})
+    log.exception("unhandled error on %s %s", request.method, request.url.path, exc_info=exc)
+    return Problem(500, "an internal error occurred; it has been logged", slug="internal-error")

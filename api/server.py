@@ -42,21 +42,13 @@ def check_migrations(settings: Settings) -> str | None:
 
     Returns a line to print when it migrated or the database is newer, else None.
     """
-    from api.db.migrate import current, head, needs_migration, upgrade
+    from api.db.migrate import SchemaBehind, check_schema
 
-    revision = current(settings.database_url)
-    if revision == head():
-        return None
-    if not needs_migration(revision):  # a newer build migrated it (rolling upgrade): serve on
-        return (f"seakeep: the database is at revision {revision}, newer than this build's {head()} "
-                "(a newer release migrated it): serving")
-    if settings.is_embedded_database:
-        settings.ensure_home()
-        upgrade(settings.database_url)
-        return f"seakeep: migrated the embedded database {settings.database_url} to revision {head()}"
-    raise NotMigrated(
-        f"the database is at revision {revision}, this seakeep needs {head()}: "
-        "run `seakeep migrate` first (with the same SEAKEEP_DATABASE_URL)")
+    try:  # the one rule of every process (api.db.migrate.check_schema)
+        note = check_schema(settings.database_url, migrate_embedded=True, doing="serving")
+    except SchemaBehind as exc:
+        raise NotMigrated(str(exc)) from exc
+    return None if note is None else f"seakeep: {note}"
 
 
 def safe_url(url: str) -> str:

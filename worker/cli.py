@@ -53,14 +53,12 @@ def worker_main(argv: list[str] | None = None) -> int:
     if args.concurrency < 1:
         parser.error("--concurrency must be at least 1")
 
-    from api.db.migrate import is_up_to_date
+    from api.db.migrate import schema_ready
     from worker.celery_app import get_celery_app
 
     if settings.is_embedded_broker or settings.is_embedded_database:
         settings.ensure_home()
-    if not is_up_to_date(settings.database_url):
-        print("seakeep worker: the database is not at the current schema revision; "
-              "run 'seakeep migrate' first", file=sys.stderr)
+    if not schema_ready("seakeep worker", settings.database_url, doing="running jobs"):
         return EXIT_FAILED
     app = get_celery_app()
     import worker.tasks  # noqa: F401 - registers seakeep.run_job and the worker hooks

@@ -29,9 +29,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     settings = get_settings()
-    from api.db.migrate import is_up_to_date
+    from api.db.migrate import schema_ready
 
-    if not _ready(settings, is_up_to_date):
+    if settings.is_embedded_database:
+        settings.ensure_home()  # `seakeep keys create` works before `serve`: it migrates SQLite too
+    if not schema_ready("seakeep keys", settings.database_url, doing="managing keys"):
         return 1
     with session_scope(settings) as session:
         if args.action == "create":
@@ -53,17 +55,3 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
             print(f"revoked {args.prefix}")
     return 0
-
-
-def _ready(settings, is_up_to_date) -> bool:  # type: ignore[no-untyped-def]
-    # The embedded default is migrated here too, so `seakeep keys create` works before `serve`.
-    if settings.is_embedded_database:
-        from api.db.migrate import upgrade
-
-        settings.ensure_home()
-        upgrade(settings.database_url)
-        return True
-    if not is_up_to_date(settings.database_url):
-        print("seakeep keys: the database is not migrated; run `seakeep migrate` first", file=sys.stderr)
-        return False
-    return True

@@ -21,8 +21,9 @@ def check_database(app: Any) -> tuple[bool, str]:
     rolling upgrade: still ready (this build's pods keep serving until they are replaced), and the
     report says the revision.
     """
-    from api.db.migrate import head, needs_migration
     from alembic.runtime.migration import MigrationContext
+
+    from api.db.migrate import schema_state
 
     try:
         with app.state.sessionmaker() as session:
@@ -31,11 +32,8 @@ def check_database(app: Any) -> tuple[bool, str]:
     except Exception:  # noqa: BLE001 - /readyz is public: the details (hosts, users) go to the log
         log.warning("readiness: database check failed", exc_info=True)
         return False, "database unreachable"
-    if revision == head():
-        return True, "ok"
-    if needs_migration(revision):
-        return False, f"not migrated (at {revision}, need {head()}): run `seakeep migrate`"
-    return True, f"ok (at revision {revision}, newer than this build's {head()})"
+    state = schema_state(revision)  # the one rule of every process (api.db.migrate)
+    return state.ready, state.report
 
 
 def check_broker(settings: Settings) -> str | None:

@@ -90,7 +90,9 @@ def test_submission_survives_a_broker_outage(settings_pg, make_key, make_case):
     assert r.status_code == 202
     job = r.json()
     assert job["status"] == "queued" and job["timings"]["enqueued_at"] is None  # the sweeper re-sends it
-    assert "broker could not be reached" in job["progress_message"]
+    assert "broker is unreachable" in job["progress_message"]
+    # issue 13 item 8: neither host nor port nor the exception's text reaches the client
+    assert ":1" not in job["progress_message"] and "Error" not in r.text and "127.0.0.1" not in r.text
 
 
 def _sample(text: str, name: str, **labels: str) -> float:
