@@ -11,30 +11,19 @@ import logging
 
 import pytest
 from fastapi.testclient import TestClient
-from sqlalchemy import text
 
 from api import server
 from api.app import create_app
 from api.auth import keys_cli
 from api.db import migrate
-from api.db.session import dispose_engines, make_engine
+from api.db.session import dispose_engines
 from api.settings import reset_settings
+from test_api_health import _at_revision as at_revision  # 0001, then stamped as a newer build's
 from worker import cli as worker_cli
 
 pytestmark = pytest.mark.integration
 
 NEWER = "9999_from_a_newer_build"
-
-
-def at_revision(url: str, revision: str) -> None:
-    """The database migrated to 0001, then stamped ``revision`` (a newer build's migrate)."""
-    migrate.upgrade(url, "0001")
-    engine = make_engine(url)
-    try:
-        with engine.begin() as conn:
-            conn.execute(text("UPDATE alembic_version SET version_num = :v"), {"v": revision})
-    finally:
-        engine.dispose()
 
 
 @pytest.fixture(params=["sqlite", "postgresql"])
