@@ -5,6 +5,7 @@ from fastapi import FastAPI
 from sqlalchemy.orm import sessionmaker
 
 from api import problems
+from api.db.admission import DatabaseAdmission
 from api.db.session import get_engine
 from api.middleware import BodyLimitMiddleware, MetricsMiddleware
 from api import openapi_docs
@@ -31,7 +32,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     openapi_docs.install(app)
     for router in (hulls_router, jobs_router, plots_router, admin_router, health_router):
         app.include_router(router)
-    # The middleware added last is the outermost: request latency includes the body check.
+    # The middleware added last is the outermost: request latency includes the body check and the
+    # wait for a database slot; the body limit answers 413 before a request takes a slot.
+    app.add_middleware(DatabaseAdmission)
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
     app.add_middleware(MetricsMiddleware, histogram=app.state.metrics.request_latency)
     return app

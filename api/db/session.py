@@ -20,6 +20,10 @@ from api.settings import Settings, get_settings
 
 #: Milliseconds a SQLite writer waits for the other process's lock before failing.
 SQLITE_BUSY_TIMEOUT_MS = 15_000
+#: Connections of one engine (SQLAlchemy's defaults, stated because ``api.db.admission`` admits
+#: at most ``POOL_SIZE + POOL_MAX_OVERFLOW`` requests at once to the routes that use the database).
+POOL_SIZE = 5
+POOL_MAX_OVERFLOW = 10
 #: Seconds to wait for a PostgreSQL connection (unless the URL sets ``connect_timeout``).
 PG_CONNECT_TIMEOUT_S = 5
 
@@ -40,14 +44,15 @@ def make_engine(url: str) -> Engine:
             Path(parsed.database).parent.mkdir(parents=True, exist_ok=True)
         engine = create_engine(
             url, connect_args={"timeout": SQLITE_BUSY_TIMEOUT_MS / 1000, "check_same_thread": False}
-        )
+        )  # a file database gets QueuePool(POOL_SIZE, POOL_MAX_OVERFLOW) by default; :memory: a singleton
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
     connect_args: dict[str, Any] = {}
     if parsed.get_backend_name() == "postgresql" and "connect_timeout" not in parsed.query:
         # a database host that vanished (no RST) must not hang a request or a worker for minutes
         connect_args["connect_timeout"] = PG_CONNECT_TIMEOUT_S
-    return create_engine(url, pool_pre_ping=True, connect_args=connect_args)
+    return create_engine(url, pool_pre_ping=True, connect_args=connect_args, pool_size=POOL_SIZE,
+                         max_overflow=POOL_MAX_OVERFLOW)
 
 
 _ENGINES: dict[str, Engine] = {}

@@ -10,7 +10,6 @@ from api.deps import JobId, ReadKey, SessionDep, SettingsDep, WriteKey
 from api.jobs import idempotency, service
 from api.jobs.schemas import JobOut, JobPage, JobStatus
 from api.jobs.views import job_out
-from api.jsonutil import sha256_of
 from api.openapi_docs import BODY_PROBLEMS, PROBLEM_RESPONSES, location_doc, problem_doc, problems
 from api.pagination import CURSOR_MAX_LENGTH, CURSOR_PATTERN, DEFAULT_LIMIT, MAX_LIMIT
 from api.results.csv_export import to_csv
@@ -29,42 +28,26 @@ def _answer(status: int, body: dict[str, Any]) -> JSONResponse:
     description="Queues the case (the v1 case document) and answers 202 with the job and a `Location` "
     "header. An identical case of the same owner that is queued, running or succeeded is returned "
     "instead with 200 and `reused: true`, unless `force: true`. With an `Idempotency-Key` header a "
-    "retry with the same body replays the first answer (same status); the same key with another "
-    "body answers 422; while the first request is still being processed, 409 with `Retry-After: "
-    f"{idempotency.RETRY_AFTER_S}` (it answers within a second unless its process died: a key left "
-    f"unanswered for {idempotency.IN_FLIGHT_STALE_S:g} s is taken over by the next retry, which then runs "
-    "the request). A key is kept for `SEAKEEP_IDEMPOTENCY_TTL_S` (default 24 h): after that the same key "
+    "retry with the same body replays the first answer (same status), also after the API crashed between "
+    "creating the job and answering (the key is recorded in the job's own transaction); a concurrent "
+    "request with the same key waits for the first one and replays its answer; the same key with another "
+    "body answers 422. (409 with `Retry-After` only while a key claimed by an older release is unanswered, "
+    f"for at most {idempotency.IN_FLIGHT_STALE_S:g} s.) A key is kept for `SEAKEEP_IDEMPOTENCY_TTL_S` "
+    "(default 24 h): after that the same key "
     "is a new request. Cases the solver would refuse (shallow water, a time-domain run too short for its "
     "wave ramp; with sea states, repeated point names and unknown criteria) are a 422 here, not a failed "
     "job; what the solver does not read for the case's kind is not checked.",
     responses={**problems(*BODY_PROBLEMS),
                200: location_doc(JobOut, "an identical earlier job (reused: true)", "/v1/jobs/{id}"),
                202: location_doc(JobOut, "the job, queued", "/v1/jobs/{id}"),
-               409: problem_doc("the Idempotency-Key is still being processed", headers={
-                   "Retry-After": f"seconds after which to retry ({idempotency.RETRY_AFTER_S}: the first request "
-                   f"will normally have answered; one unanswered for {idempotency.IN_FLIGHT_STALE_S:g} s is taken "
-                   "over by the retry)"})},
+               409: problem_doc("the Idempotency-Key is still claimed by an older release's unanswered request",
+                                headers={"Retry-After": f"seconds after which to retry ({idempotency.RETRY_AFTER_S})"})},
 )
 def submit_job(
     case: CaseIn, who: WriteKey, session: SessionDep, settings: SettingsDep,
     idempotency_key: Annotated[str | None, Header(description="makes retries of this POST safe")] = None,
 ) -> JSONResponse:
-    claim = None
-    if idempotency_key is not None:
-        outcome = idempotency.begin(settings, who.owner, idempotency_key, sha256_of(case.model_dump(mode="json")))
-        if isinstance(outcome, idempotency.Replay):
-            return _answer(outcome.status, outcome.body)
-        claim = outcome
-    try:
-        status, job, reused = service.submit(session, who, case, settings, idempotency_key)
-        body = JobOut.model_validate(job_out(job, reused=reused)).model_dump(mode="json")
-    except BaseException:
-        if claim is not None:
-            idempotency.release(settings, claim)
-        raise
-    if claim is not None:
-        idempotency.finish(settings, claim, job.id, status, body)
-    return _answer(status, body)
+    return _answer(*service.submit(session, who, case, settings, idempotency_key))
 
 
 @router.get("/{job_id}", response_model=JobOut, summary="Get a job (status, progress, attempts, timings)",

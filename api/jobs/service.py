@@ -3,15 +3,19 @@ from __future__ import annotations
 
 import hashlib
 import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from sqlalchemy import select, text, update
 from sqlalchemy.orm import Session
 
 from api.auth.keys import Principal
-from api.db.models import Job, Result, utcnow
+from api.db.models import Job, Result, new_id, utcnow
 from api.hulls import service as hulls
+from api.jobs import idempotency
 from api.jobs.checks import check_spec
+from api.jobs.schemas import JobOut
 from api.jobs.views import job_out
 from api.jsonutil import spec_hash
 from api.pagination import page, paginate
@@ -23,26 +27,38 @@ from api.settings import Settings
 #: Statuses of an earlier identical job that is returned instead of running the case again
 #: (unless a cancel was requested for it).
 REUSABLE = ("queued", "running", "succeeded")
+#: progress_message of a job the broker could not take: no host, port or exception text reaches
+#: clients (the reason is logged by ``api.queue.enqueue``).
+BROKER_DOWN_MESSAGE = "queued; the broker is unreachable, the job will be sent again once it is back"
 
 #: SQLite (the embedded default, one API process) has no advisory locks: one process lock
 _SQLITE_SUBMIT = threading.Lock()
+#: Looks at an Idempotency-Key before giving up with a 409: each retry follows a concurrent
+#: request that recorded the same key first (its answer is then replayed).
+KEY_ATTEMPTS = 3
 
 
-def _serialise_identical(session: Session, owner: str, digest: str) -> threading.Lock | None:
-    """Make the reuse check and the insert of identical cases of one owner atomic.
+@contextmanager
+def _sqlite_serialised(session: Session) -> Iterator[None]:
+    """On SQLite, one submission at a time in this process (reuse check, key look-up and insert
+    are then atomic; SQLite has one writer anyway). A no-op on PostgreSQL, where row locks,
+    the key's primary key and :func:`_serialise_identical` do it."""
+    if session.get_bind().dialect.name != "sqlite":
+        yield
+        return
+    with _SQLITE_SUBMIT:
+        yield
 
-    PostgreSQL: a transaction-scoped advisory lock on (owner, spec hash), released by the commit
-    that inserts the job, so a concurrent identical submission waits and then finds that job
-    (READ COMMITTED: its check sees the committed row). SQLite: the returned process lock, which
-    the caller releases after that commit. Without this, simultaneous identical POSTs without an
-    Idempotency-Key each missed the other and created duplicate jobs.
-    """
+
+def _serialise_identical(session: Session, owner: str, digest: str) -> None:
+    """Make the reuse check and the insert of identical cases of one owner atomic on PostgreSQL:
+    a transaction-scoped advisory lock on (owner, spec hash), released by the commit that inserts
+    the job, so a concurrent identical submission waits and then finds that job (READ COMMITTED:
+    its check sees the committed row). Without it, simultaneous identical POSTs without an
+    Idempotency-Key each missed the other and created duplicate jobs."""
     if session.get_bind().dialect.name == "postgresql":
         key = int.from_bytes(hashlib.sha256(f"{owner}\x00{digest}".encode()).digest()[:8], "big", signed=True)
         session.execute(text("SELECT pg_advisory_xact_lock(:k)"), {"k": key})
-        return None
-    _SQLITE_SUBMIT.acquire()
-    return _SQLITE_SUBMIT
 
 
 def inline_spec(case: CaseIn) -> dict[str, Any]:
@@ -85,45 +101,91 @@ def build_spec(session: Session, who: Principal, case: CaseIn) -> tuple[dict[str
     return _checked(spec, case), case.hull_id
 
 
+def answer_body(job: Job, reused: bool = False) -> dict[str, Any]:
+    """The JSON answer of ``POST /v1/jobs`` for ``job`` (what an Idempotency-Key replays)."""
+    return JobOut.model_validate(job_out(job, reused=reused)).model_dump(mode="json")
+
+
 def submit(session: Session, who: Principal, case: CaseIn, settings: Settings,
-           idempotency_key: str | None = None) -> tuple[int, Job, bool]:
-    """Create (or reuse) the job of ``case``: (HTTP status, job, reused).
+           idempotency_key: str | None = None) -> tuple[int, dict[str, Any]]:
+    """Create (or reuse) the job of ``case``: (HTTP status, answer body).
 
     An identical case (same spec_hash) of the same owner that is queued, running or succeeded
     is returned with 200 and ``reused``, unless ``case.force``. Otherwise a new queued job is
-    committed, then sent to the broker (202).
+    committed, then sent to the broker (202). With an ``idempotency_key`` the key's answer is
+    committed in the same transaction as the job (``api.jobs.idempotency``), on this one session,
+    and a key answered before is replayed. Everything runs on the request's one connection.
     """
     hulls.validate_limits(case, settings)
+    request_hash = None if idempotency_key is None else idempotency.request_hash(case)
+    for _ in range(KEY_ATTEMPTS):
+        try:
+            with _sqlite_serialised(session):
+                status, body, job = _submit_once(session, who, case, settings, idempotency_key, request_hash)
+        except idempotency.KeyTaken:
+            session.rollback()  # a concurrent request recorded the key first: replay its answer
+            continue
+        if job is not None:
+            body = _send(session, job, settings, idempotency_key, body)
+        return status, body
+    raise idempotency.in_flight(idempotency_key or "")
+
+
+def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Settings, key: str | None,
+                 request_hash: str | None) -> tuple[int, dict[str, Any], Job | None]:
+    """One attempt: (status, body, the new job to send to the broker or None), committed."""
+    slot = None
+    if key is not None and request_hash is not None:
+        found = idempotency.look(session, settings, who.owner, key, request_hash)
+        if isinstance(found, idempotency.Replay):
+            session.commit()
+            return found.status, found.body, None
+        slot = found
+        if slot.earlier_job is not None:  # an older release's dead claim that did make its job
+            body = answer_body(slot.earlier_job)
+            idempotency.record(session, slot, slot.earlier_job.id, 202, body)
+            session.commit()
+            return 202, body, None
     spec, hull_id = build_spec(session, who, case)
     digest = spec_hash(spec)
-    held = None if case.force else _serialise_identical(session, who.owner, digest)
-    try:
-        if not case.force:
-            earlier = session.scalar(
-                select(Job).where(Job.owner == who.owner, Job.spec_hash == digest, Job.status.in_(REUSABLE),
-                       Job.cancel_requested.is_(False))  # a job being cancelled will not deliver
-                .order_by(Job.created_at.desc()).limit(1))
-            if earlier is not None:
-                session.commit()  # ends the transaction: releases the advisory lock
-                return 200, earlier, True
-        job = Job(owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
-                  progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
-                  cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id,
-                  idempotency_key=idempotency_key)
-        session.add(job)
-        session.commit()  # the row exists before any worker can hear of it (and the lock is released)
-    finally:
-        if held is not None:
-            held.release()
+    if not case.force:
+        _serialise_identical(session, who.owner, digest)
+        earlier = session.scalar(
+            select(Job).where(Job.owner == who.owner, Job.spec_hash == digest, Job.status.in_(REUSABLE),
+                   Job.cancel_requested.is_(False))  # a job being cancelled will not deliver
+            .order_by(Job.created_at.desc()).limit(1))
+        if earlier is not None:
+            body = answer_body(earlier, reused=True)
+            if slot is not None:
+                idempotency.record(session, slot, earlier.id, 200, body)
+            session.commit()  # ends the transaction: releases the advisory lock
+            return 200, body, None
+    job = Job(id=new_id(), owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
+              progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
+              cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id, created_at=utcnow(),
+              idempotency_key=key)
+    session.add(job)
+    body = answer_body(job)
+    if slot is not None:
+        idempotency.record(session, slot, job.id, 202, body)
+    session.commit()  # job and key together, before any worker can hear of the job (and the lock is released)
+    return 202, body, job
+
+
+def _send(session: Session, job: Job, settings: Settings, key: str | None, body: dict[str, Any]) -> dict[str, Any]:
+    """Hand the committed ``job`` to the broker and record that; the answer to send."""
     failure = enqueue(job.id, settings)
     if failure is None:
         session.execute(update(Job).where(Job.id == job.id, Job.enqueued_at.is_(None)).values(enqueued_at=utcnow()))
     else:
         session.execute(update(Job).where(Job.id == job.id, Job.status == "queued").values(
-            progress_message=f"queued; the broker could not be reached ({failure}); the sweeper will re-send it"))
-    session.commit()
+            progress_message=BROKER_DOWN_MESSAGE))
     session.refresh(job)
-    return 202, job, False
+    body = answer_body(job)
+    if key is not None:  # replays then show what this answer shows (a crash before this replays the first body)
+        idempotency.refresh_answer(session, job.owner, key, job.id, body)
+    session.commit()
+    return body
 
 
 def get(session: Session, who: Principal, job_id: str) -> Job:

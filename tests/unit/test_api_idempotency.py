@@ -1,114 +1,207 @@
-"""Idempotency keys expire after ``Settings.idempotency_ttl_s``: ignored on lookup, taken over by
-the next request with the key, deleted by the sweeper (embedded SQLite database; the same code on
-PostgreSQL is exercised through the API by tests/integration/test_api_jobs.py).
+"""``Idempotency-Key``: the key is recorded in the job's own transaction (api.jobs.idempotency),
+so a crash between the job's commit and the answer replays that job, a concurrent request with
+the same key replays the first one's answer, and a request needs one connection only. Expired
+keys are ignored, taken over by compare-and-set and deleted by the sweeper.
 
-The races of a take-over are interleaved by hand, two requests in two sessions
-(:func:`answer_between_read_and_take_over`, :func:`slow_first_request_after_take_over`); the
-same scenarios run on PostgreSQL in tests/integration/test_api_idempotency_races.py."""
+The scenarios run on the embedded SQLite here and on PostgreSQL in
+tests/integration/test_api_idempotency_races.py (the same functions, loaded from this file)."""
 from __future__ import annotations
 
+import json
 from datetime import timedelta
+from pathlib import Path
 
 import pytest
 from pydantic import ValidationError
 from sqlalchemy import func, select
 
+from api.auth.keys import Principal
 from api.db.migrate import upgrade
 from api.db.models import IdempotencyKey, Job, utcnow
-from api.db.session import dispose_engines, session_scope
-from api.jobs import idempotency
+from api.db.session import dispose_engines, get_sessionmaker, session_scope
+from api.jobs import idempotency, service
 from api.problems import Problem
+from api.schemas.case import CaseIn
 from api.settings import MIN_IDEMPOTENCY_TTL_S, Settings
 from worker.sweeper import sweep
 
 TTL = 3600.0
+CASE = json.loads((Path(__file__).resolve().parents[2] / "examples" / "box-barge-case.json").read_text())
 
 
 @pytest.fixture
-def settings(tmp_path) -> Settings:
-    s = Settings(home=tmp_path, database_url=f"sqlite:///{tmp_path}/seakeep.db", idempotency_ttl_s=TTL)
+def settings(tmp_path, monkeypatch) -> Settings:
+    s = Settings(home=tmp_path, database_url=f"sqlite:///{tmp_path}/seakeep.db", idempotency_ttl_s=TTL,
+                 embedded_worker=False)
     upgrade(s.database_url)
+    monkeypatch.setattr(service, "enqueue", lambda job_id, settings: None)  # no broker in a unit test
     yield s
     dispose_engines()
 
 
-def _answered(settings: Settings, key: str, age_s: float, request_hash: str = "h1") -> None:
+def principal(owner: str) -> Principal:
+    return Principal(key_id="k", prefix="p", owner=owner, scopes=frozenset({"jobs:write"}))
+
+
+def case(force: bool = False, omega: float | None = None) -> CaseIn:
+    doc = json.loads(json.dumps(CASE))
+    if omega is not None:
+        doc["conditions"]["omegas"] = [omega]
+    return CaseIn.model_validate({**doc, "force": force})
+
+
+def post(settings: Settings, owner: str, key: str | None, body: CaseIn) -> tuple[int, dict]:
+    """One ``POST /v1/jobs`` as the route runs it: one session, committed at the end."""
     with session_scope(settings) as session:
-        session.add(IdempotencyKey(owner="alice", key=key, request_hash=request_hash, job_id="j1",
+        return service.submit(session, principal(owner), body, settings, key)
+
+
+def jobs_of(settings: Settings, owner: str) -> int:
+    with session_scope(settings) as session:
+        return session.scalar(select(func.count()).select_from(Job).where(Job.owner == owner))
+
+
+def _answered(settings: Settings, key: str, age_s: float, request_hash: str = "h1", owner: str = "alice") -> None:
+    with session_scope(settings) as session:
+        session.add(IdempotencyKey(owner=owner, key=key, request_hash=request_hash, job_id="j1",
                                    response_status=202, response_body={"id": "j1"},
                                    created_at=utcnow() - timedelta(seconds=age_s)))
-
-
-def _stale_claim(settings: Settings, owner: str, key: str) -> idempotency.Claim:
-    """Request A's claim of ``key``, unanswered for longer than IN_FLIGHT_STALE_S (A is slow, or dead)."""
-    claim = idempotency.Claim(owner, key, utcnow() - timedelta(seconds=idempotency.IN_FLIGHT_STALE_S + 10))
-    with session_scope(settings) as session:
-        session.add(IdempotencyKey(owner=owner, key=key, request_hash="h1", created_at=claim.created_at))
-    return claim
-
-
-def _answer(settings: Settings, owner: str, key: str) -> tuple:
-    with session_scope(settings) as session:
-        row = session.get(IdempotencyKey, (owner, key))
-        return row.created_at, row.job_id, row.response_status, row.response_body
-
-
-def answer_between_read_and_take_over(settings: Settings, owner: str) -> None:
-    """A's answer lands between retry B's read of the stale row and B's compare-and-set: B must
-    not wipe it (the take-over needs the row still unanswered), and B's request replays it."""
-    a = _stale_claim(settings, owner, "k")
-    with session_scope(settings) as b:  # B's transaction
-        row = b.get(IdempotencyKey, (owner, "k"))
-        assert row.response_status is None  # B sees it unanswered and stale
-        assert idempotency.finish(settings, a, "jobA", 202, {"id": "jobA"})  # A, in its own session
-        assert idempotency._take_over(b, row, "h1") is None
-    assert _answer(settings, owner, "k") == (a.created_at, "jobA", 202, {"id": "jobA"})
-    # the same interleaving inside begin (A answers just before B's compare-and-set): B looks
-    # again and replays A's answer
-    c = _stale_claim(settings, owner, "k2")
-    take_over = idempotency._take_over
-
-    def a_answers_first(session, row, request_hash):
-        idempotency.finish(settings, c, "jobC", 202, {"id": "jobC"})
-        return take_over(session, row, request_hash)
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(idempotency, "_take_over", a_answers_first)
-        assert idempotency.begin(settings, owner, "k2", "h1") == idempotency.Replay(202, {"id": "jobC"})
-    assert _answer(settings, owner, "k2") == (c.created_at, "jobC", 202, {"id": "jobC"})
-
-
-def slow_first_request_after_take_over(settings: Settings, owner: str) -> None:
-    """A was slow, not dead: B took the key over; A's late answer (or its late failure) must
-    not overwrite (or delete) B's claim, and B's answer is the one recorded."""
-    a = _stale_claim(settings, owner, "k3")
-    b = idempotency.begin(settings, owner, "k3", "h1")
-    assert isinstance(b, idempotency.Claim) and b.created_at > a.created_at
-    assert not idempotency.finish(settings, a, "jobA", 202, {"id": "jobA"})
-    assert not idempotency.release(settings, a)
-    assert _answer(settings, owner, "k3") == (b.created_at, None, None, None)  # B's claim, in flight
-    assert idempotency.finish(settings, b, "jobB", 200, {"id": "jobB"})
-    assert not idempotency.release(settings, b)  # an answered key is kept
-    assert idempotency.begin(settings, owner, "k3", "h1") == idempotency.Replay(200, {"id": "jobB"})
-
-
-def test_a_take_over_never_wipes_an_answer_recorded_after_its_read(settings):
-    answer_between_read_and_take_over(settings, "alice")
-
-
-def test_a_slow_first_request_cannot_overwrite_or_release_the_claim_that_took_over(settings):
-    slow_first_request_after_take_over(settings, "alice")
-
-
-def test_a_failed_request_releases_its_own_claim_only(settings):
-    claim = idempotency.begin(settings, "alice", "k", "h1")
-    assert idempotency.release(settings, claim) and _keys(settings) == set()
-    assert isinstance(idempotency.begin(settings, "alice", "k", "h2"), idempotency.Claim)  # a retry claims it anew
 
 
 def _keys(settings: Settings) -> set[str]:
     with session_scope(settings) as session:
         return set(session.scalars(select(IdempotencyKey.key)))
+
+
+# -- scenarios shared with PostgreSQL ------------------------------------------------------------
+
+def retry_after_a_crash_replays_the_job(settings: Settings, owner: str) -> None:
+    """The API dies after committing the job (and its key) but before answering or sending it to
+    the broker: the retry, ``force: true`` included, answers that job; no second job exists."""
+    for force in (False, True):
+        key = f"crash-{force}"
+        with session_scope(settings) as session:  # the request up to its commit, then the process dies
+            status, first, job = service._submit_once(session, principal(owner), case(force), settings, key,
+                                                      idempotency.request_hash(case(force)))
+        assert status == 202 and job is not None
+        before = jobs_of(settings, owner)
+        status, again = post(settings, owner, key, case(force))
+        assert (status, again["id"]) == (202, first["id"])
+        assert jobs_of(settings, owner) == before
+
+
+def concurrent_request_with_the_same_key_replays(settings: Settings, owner: str) -> None:
+    """B looks at the key, A records it and commits, B then records: B gets KeyTaken, rolls back
+    and replays A's answer (submit's retry loop); one job."""
+    who, body = principal(owner), case(force=True)
+    digest = idempotency.request_hash(body)
+    make = get_sessionmaker(settings)
+    b = make()
+    try:
+        slot = idempotency.look(b, settings, owner, "race", digest)
+        assert isinstance(slot, idempotency.Slot)
+        b.rollback()  # B's read ends; on SQLite the reader would otherwise hold its snapshot
+        status_a, first = post(settings, owner, "race", body)  # A, start to end
+        with pytest.raises(idempotency.KeyTaken):
+            idempotency.record(b, slot, "job-of-b", 202, {"id": "job-of-b"})
+        b.rollback()
+    finally:
+        b.close()
+    assert post(settings, owner, "race", body) == (status_a, first)
+    assert jobs_of(settings, owner) == 1 and who.owner == owner
+
+
+def expired_key_is_taken_over_once(settings: Settings, owner: str) -> None:
+    """Two requests take over one expired key: the compare-and-set on its time lets one through."""
+    _answered(settings, "old", age_s=settings.idempotency_ttl_s + 60, owner=owner)
+    make = get_sessionmaker(settings)
+    first, second = make(), make()
+    try:
+        slots = [idempotency.look(s, settings, owner, "old", "h2") for s in (first, second)]
+        assert all(isinstance(s, idempotency.Slot) and s.taken_from is not None for s in slots)
+        first.rollback(), second.rollback()
+        idempotency.record(first, slots[0], "j2", 202, {"id": "j2"})
+        first.commit()
+        with pytest.raises(idempotency.KeyTaken):
+            idempotency.record(second, slots[1], "j3", 202, {"id": "j3"})
+        second.rollback()
+    finally:
+        first.close(), second.close()
+    with session_scope(settings) as session:
+        row = session.get(IdempotencyKey, (owner, "old"))
+        assert (row.job_id, row.response_body) == ("j2", {"id": "j2"})
+        assert utcnow() - row.created_at < timedelta(seconds=60)  # the retention starts again
+
+
+# -- SQLite ---------------------------------------------------------------------------------------
+
+def test_a_retry_after_a_crash_between_commit_and_answer_replays_the_job(settings):
+    retry_after_a_crash_replays_the_job(settings, "alice")
+
+
+def test_a_concurrent_request_with_the_same_key_replays_the_first_answer(settings):
+    concurrent_request_with_the_same_key_replays(settings, "alice")
+
+
+def test_an_expired_key_is_taken_over_by_one_request_only(settings):
+    expired_key_is_taken_over_once(settings, "alice")
+
+
+def test_a_retry_replays_the_answer_sent_and_another_body_is_422(settings):
+    status, first = post(settings, "alice", "k", case())
+    assert status == 202 and first["timings"]["enqueued_at"] is not None  # the answer after the send
+    assert post(settings, "alice", "k", case()) == (202, first)
+    with pytest.raises(Problem) as info:
+        post(settings, "alice", "k", case(omega=0.7))
+    assert info.value.status == 422 and info.value.slug == "idempotency-key-reused"
+    assert jobs_of(settings, "alice") == 1
+
+
+def test_keys_are_per_owner(settings):
+    a = post(settings, "alice", "k", case())[1]
+    b = post(settings, "bob", "k", case())[1]
+    assert a["id"] != b["id"]
+
+
+def test_a_refused_request_records_no_key(settings):
+    doc = {k: v for k, v in CASE.items() if k not in ("hull", "mass")}
+    with pytest.raises(Problem) as info:  # refused at submission, after the key was looked at
+        post(settings, "alice", "k", CaseIn.model_validate({**doc, "hull_id": "no-such-hull"}))
+    assert info.value.status == 422
+    assert _keys(settings) == set()
+    assert post(settings, "alice", "k", case())[0] == 202  # a corrected retry with the same key runs
+
+
+def test_a_reused_job_is_recorded_as_the_answer_of_its_key(settings):
+    first = post(settings, "alice", None, case())[1]
+    status, reused = post(settings, "alice", "k", case())
+    assert (status, reused["id"], reused["reused"]) == (200, first["id"], True)
+    assert post(settings, "alice", "k", case()) == (200, reused)
+
+
+def test_an_older_releases_fresh_claim_answers_409_with_retry_after(settings):
+    digest = idempotency.request_hash(case())
+    with session_scope(settings) as session:
+        session.add(IdempotencyKey(owner="alice", key="k", request_hash=digest, created_at=utcnow()))
+    with pytest.raises(Problem) as info:
+        post(settings, "alice", "k", case())
+    assert info.value.status == 409 and info.value.headers == {"Retry-After": "1"}
+
+
+@pytest.mark.parametrize("made_its_job", [True, False])
+def test_an_older_releases_dead_claim_answers_with_the_job_it_made(settings, made_its_job):
+    digest = idempotency.request_hash(case(force=True))
+    claimed = utcnow() - timedelta(seconds=idempotency.IN_FLIGHT_STALE_S + 10)
+    with session_scope(settings) as session:
+        session.add(IdempotencyKey(owner="alice", key="k", request_hash=digest, created_at=claimed))
+        if made_its_job:
+            session.add(Job(id="made-before-the-crash", owner="alice", kind="frequency_domain", spec={},
+                            spec_hash="x", idempotency_key="k", created_at=claimed + timedelta(seconds=1)))
+    status, body = post(settings, "alice", "k", case(force=True))
+    assert status == 202
+    assert (body["id"] == "made-before-the-crash") is made_its_job
+    assert jobs_of(settings, "alice") == 1
+    assert post(settings, "alice", "k", case(force=True)) == (status, body)
 
 
 def test_the_retention_defaults_to_a_day_and_outlasts_an_unanswered_claim():
@@ -118,45 +211,40 @@ def test_the_retention_defaults_to_a_day_and_outlasts_an_unanswered_claim():
         Settings(idempotency_ttl_s=60.0)
 
 
-def test_a_key_within_its_retention_replays_and_refuses_another_body(settings):
-    _answered(settings, "k", age_s=TTL - 60)
-    assert idempotency.begin(settings, "alice", "k", "h1") == idempotency.Replay(202, {"id": "j1"})
-    with pytest.raises(Problem) as info:
-        idempotency.begin(settings, "alice", "k", "h2")
-    assert info.value.status == 422
-    assert idempotency.lookup(settings, "alice", "k") is not None
-
-
 @pytest.mark.parametrize("request_hash", ["h1", "h2"])
 def test_an_expired_key_is_a_new_request_whatever_its_body(settings, request_hash):
     _answered(settings, "k", age_s=TTL + 60)
     assert idempotency.lookup(settings, "alice", "k") is None
-    assert isinstance(idempotency.begin(settings, "alice", "k", request_hash), idempotency.Claim)  # no replay, no 422
     with session_scope(settings) as session:
-        row = session.get(IdempotencyKey, ("alice", "k"))
-        assert (row.request_hash, row.response_status, row.response_body, row.job_id) == (request_hash, None, None, None)
-        assert utcnow() - row.created_at < timedelta(seconds=60)  # the retention starts again
-    with pytest.raises(Problem) as info:  # and it is now this request's, in flight
-        idempotency.begin(settings, "alice", "k", request_hash)
-    assert info.value.status == 409
+        slot = idempotency.look(session, settings, "alice", "k", request_hash)  # no replay, no 422
+    assert isinstance(slot, idempotency.Slot) and slot.taken_from is not None
 
 
-def test_the_in_flight_409_says_when_to_retry(settings):
-    assert isinstance(idempotency.begin(settings, "alice", "k", "h1"), idempotency.Claim)
+def test_a_key_within_its_retention_replays_and_refuses_another_body(settings):
+    _answered(settings, "k", age_s=TTL - 60)
+    with session_scope(settings) as session:
+        assert idempotency.look(session, settings, "alice", "k", "h1") == idempotency.Replay(202, {"id": "j1"})
+        with pytest.raises(Problem) as info:
+            idempotency.look(session, settings, "alice", "k", "h2")
+    assert info.value.status == 422
+    assert idempotency.lookup(settings, "alice", "k") is not None
+
+
+@pytest.mark.parametrize("key", ["", "x" * 201, "a\x00b"])
+def test_a_malformed_key_is_a_400_naming_the_header(settings, key):
     with pytest.raises(Problem) as info:
-        idempotency.begin(settings, "alice", "k", "h1")
-    assert info.value.status == 409 and info.value.headers == {"Retry-After": "1"}
+        post(settings, "alice", key, case())
+    assert info.value.status == 400 and info.value.errors[0]["parameter"] == "Idempotency-Key"
 
 
 def test_the_sweeper_deletes_the_expired_keys_only(settings):
     _answered(settings, "old", age_s=TTL + 1)
     _answered(settings, "older", age_s=10 * TTL)
     _answered(settings, "fresh", age_s=TTL - 60)
-    with session_scope(settings) as session:  # an unanswered claim past the retention: its process died
+    with session_scope(settings) as session:  # an older release's claim past the retention
         session.add(IdempotencyKey(owner="bob", key="lost", request_hash="h", created_at=utcnow() - timedelta(days=2)))
-    counts = sweep(settings, send=lambda job_id: pytest.fail("no job to send"))
+    sweep(settings, send=lambda job_id: pytest.fail("no job to send"))
     assert _keys(settings) == {"fresh"}
-    assert set(counts) == {"requeued_stale", "failed_lost", "cancelled", "failed_time_limit", "resent_queued"}
     assert idempotency.delete_expired(settings) == 0  # nothing left to delete
 
 
@@ -172,7 +260,7 @@ def test_the_sweeper_deletes_in_bounded_batches_oldest_first(settings):
 
 def test_a_key_taken_over_before_the_sweep_is_kept(settings):
     _answered(settings, "k", age_s=TTL + 60)
-    assert isinstance(idempotency.begin(settings, "alice", "k", "h2"), idempotency.Claim)
+    post(settings, "alice", "k", case())
     assert idempotency.delete_expired(settings) == 0 and _keys(settings) == {"k"}
 
 
@@ -196,8 +284,6 @@ def test_a_failing_key_deletion_leaves_the_keys_and_the_jobs_pass_done(settings,
 
 def test_compose_gives_the_api_and_the_workers_one_retention():
     # the API replays keys for its value, the workers' sweepers delete with theirs: one shared value
-    from pathlib import Path
-
     import yaml
 
     compose = yaml.safe_load((Path(__file__).resolve().parents[2] / "docker-compose.yml").read_text())

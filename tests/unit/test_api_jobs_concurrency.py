@@ -28,8 +28,8 @@ def submit_at_once(settings: Settings, who: Principal, case: CaseIn, n: int) -> 
         try:
             start.wait()
             with session_scope(settings) as session:
-                status, job, _ = service.submit(session, who, case, settings)
-                results.append((status, job.id))
+                status, body = service.submit(session, who, case, settings)
+                results.append((status, body["id"]))
         except Exception as exc:  # noqa: BLE001 - re-raised below
             errors.append(exc)
 

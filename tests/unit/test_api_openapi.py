@@ -46,12 +46,12 @@ def test_openapi_documents_headers_and_only_the_problems_each_route_answers():
     assert "checks" in openapi_document()["components"]["schemas"]["ReadinessProblemDoc"]["properties"]
 
 
-def test_the_in_flight_409_says_when_a_dead_claim_is_taken_over():
-    # review nit: Retry-After says 1 s, while a claim whose request died is taken over only after
-    # IN_FLIGHT_STALE_S: both are in the description (the header stays 1 s, the normal case)
+def test_post_jobs_documents_crash_safe_keys_and_the_legacy_409():
+    # the key is recorded in the job's transaction (a retry after a crash replays the job); the 409
+    # remains only for an older release's unanswered claim, for at most IN_FLIGHT_STALE_S
     from api.jobs.idempotency import IN_FLIGHT_STALE_S, RETRY_AFTER_S
 
     post_jobs = openapi_document()["paths"]["/v1/jobs"]["post"]
-    stale = f"{IN_FLIGHT_STALE_S:g} s"
-    assert f"Retry-After: {RETRY_AFTER_S}" in post_jobs["description"] and stale in post_jobs["description"]
-    assert stale in post_jobs["responses"]["409"]["headers"]["Retry-After"]["description"]
+    assert "also after the API crashed" in post_jobs["description"]
+    assert f"{IN_FLIGHT_STALE_S:g} s" in post_jobs["description"]
+    assert str(RETRY_AFTER_S) in post_jobs["responses"]["409"]["headers"]["Retry-After"]["description"]
