@@ -6,12 +6,18 @@
 #
 # Settings come from SEAKEEP_* variables (api/settings.py). SEAKEEP_ENVIRONMENT=production
 # refuses the embedded defaults (SQLite, the SQLite broker). Set POSTGRES_PASSWORD in the
-# environment or an .env file; "seakeep" is only a local default.
+# environment or an .env file; "seakeep" is only a local default. The password is passed as it
+# is (SEAKEEP_DATABASE_PASSWORD, not inside a URL): @ : / # % need no encoding.
+# Images are pinned to a patch release (tags, no digests); Python packages to requirements.lock.
 name: seakeep
 
 x-seakeep-env: &seakeep-env
   SEAKEEP_ENVIRONMENT: production
-  SEAKEEP_DATABASE_URL: postgresql+psycopg://seakeep:${POSTGRES_PASSWORD:-seakeep}@postgres:5432/seakeep
+  # the settings build the URL from the parts, URL-quoting each (api/settings.py postgres_url)
+  SEAKEEP_DATABASE_HOST: postgres
+  SEAKEEP_DATABASE_USER: seakeep
+  SEAKEEP_DATABASE_PASSWORD: ${POSTGRES_PASSWORD:-seakeep}
+  SEAKEEP_DATABASE_NAME: seakeep
   SEAKEEP_BROKER_URL: redis://redis:6379/0
   SEAKEEP_QUEUE_NAME: ${SEAKEEP_QUEUE_NAME:-seakeep}  # the API and every worker share it
   # the API replays keys for this long and the workers' sweepers delete them after it: one value for all
@@ -27,7 +33,7 @@ x-seakeep-image: &seakeep-image
 
 services:
   postgres:
-    image: postgres:16
+    image: postgres:16.4-bookworm
     environment:
       POSTGRES_USER: seakeep
       POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:-seakeep}
@@ -42,7 +48,7 @@ services:
     restart: unless-stopped
 
   redis:
-    image: redis:7
+    image: redis:7.2.5-bookworm
     # Append-only file: queued messages survive a Redis restart (the sweeper covers the rest).
     command: ["redis-server", "--appendonly", "yes"]
     volumes:
@@ -99,6 +105,14 @@ services:
         condition: service_completed_successfully
       redis:
         condition: service_healthy
+    healthcheck:
+      # a remote-control ping through Redis answered by this container's worker (its consumer is
+      # alive and connected to the broker); the prefork main process answers while jobs run
+      test: ["CMD", "python", "-m", "worker.health", "--timeout", "5"]
+      interval: 30s
+      timeout: 10s
+      retries: 3
+      start_period: 20s
     # Warm shutdown lets a running job reach a checkpoint; an interrupted job is re-delivered
     # (acks late) or re-sent by the sweeper when its heartbeat goes stale.
     stop_grace_period: 60s

@@ -12,7 +12,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, SecretStr, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 MIB = 1024 * 1024
@@ -25,13 +25,29 @@ PRODUCTION_BROKER_SCHEMES = ("redis://", "rediss://")
 MIN_IDEMPOTENCY_TTL_S = 300.0
 
 
+def postgres_url(host: str, port: int, user: str, password: str, database: str) -> str:
+    """The SQLAlchemy URL of a PostgreSQL database (psycopg 3), every part URL-quoted."""
+    from sqlalchemy.engine import URL
+
+    return URL.create("postgresql+psycopg", username=user, password=password or None, host=host, port=port,
+                      database=database).render_as_string(hide_password=False)
+
+
 class Settings(BaseSettings):
     """All settings of the service; each field reads ``SEAKEEP_<FIELD NAME>``."""
 
     model_config = SettingsConfigDict(env_prefix="SEAKEEP_", extra="ignore")
 
     home: Path = Field(Path("./.seakeep"), description="state folder: embedded database, broker file, admin key")
-    database_url: str = Field("", description="SQLAlchemy URL; default sqlite:///{home}/seakeep.db")
+    database_url: str = Field("", description="SQLAlchemy URL; default sqlite:///{home}/seakeep.db, or "
+                              "the PostgreSQL URL made of the database_* parts below when database_host is set")
+    # PostgreSQL by parts (docker-compose.yml): the URL is built here with each part URL-quoted, so a
+    # password with @ : / # % works as it is (a URL typed by hand would need it percent-encoded)
+    database_host: str = Field("", description="PostgreSQL host; with it the URL is built from the parts")
+    database_port: int = Field(5432, gt=0, lt=65536, description="PostgreSQL port")
+    database_user: str = Field("seakeep", description="PostgreSQL role")
+    database_password: SecretStr = Field(SecretStr(""), description="its password, as it is (not URL-encoded)")
+    database_name: str = Field("seakeep", description="PostgreSQL database")
     broker_url: str = Field("", description="Celery broker URL; default sqla+sqlite:///{home}/broker.db")
     queue_name: str = Field("seakeep", pattern=r"^[A-Za-z0-9_.:-]{1,100}$",
                             description="broker queue the API sends jobs to and the workers consume; "
@@ -84,6 +100,14 @@ class Settings(BaseSettings):
 
     @model_validator(mode="after")
     def _fill_and_check(self) -> "Settings":
+        if self.database_host:
+            built = postgres_url(self.database_host, self.database_port, self.database_user,
+                                 self.database_password.get_secret_value(), self.database_name)
+            # the same URL is accepted: serve hands its database to the embedded worker as a URL
+            if self.database_url and self.database_url != built:
+                raise ValueError("give SEAKEEP_DATABASE_URL or SEAKEEP_DATABASE_HOST (and the other "
+                                 "SEAKEEP_DATABASE_* parts), not both")
+            self.database_url = built
         if not self.database_url:
             self.database_url = f"sqlite:///{self.home}/seakeep.db"
         if not self.broker_url:
