@@ -302,21 +302,25 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def report_integrity(stack: Stack, args: argparse.Namespace, ids: dict[str, str], status: dict[str, str]) -> None:
-    """One job row per case body and per key, each final and succeeded, each with one result."""
-    modes = args.modes.split(",")
-    expected = args.jobs * len(modes)
-    per_name = stack.rows("SELECT spec->'hull'->>'name', count(*) FROM jobs GROUP BY 1")
-    per_key = stack.rows("SELECT idempotency_key, count(*) FROM jobs WHERE idempotency_key IS NOT NULL GROUP BY 1")
+    """Lost: a job answered 200/202 without a row; doubled: a body or key with more than one row."""
+    expected = args.jobs * len(args.modes.split(","))
+    rows = stack.rows("SELECT id, spec->'hull'->>'name', idempotency_key FROM jobs")
+    in_db = {job_id for job_id, _, _ in rows}
+    per_name: dict[str, int] = {}
+    per_key: dict[str, int] = {}
+    for _, name, key in rows:
+        per_name[name] = per_name.get(name, 0) + 1
+        if key is not None:
+            per_key[key] = per_key.get(key, 0) + 1
     statuses = dict(stack.rows("SELECT status, count(*) FROM jobs GROUP BY 1"))
     results = stack.rows("SELECT count(*), count(DISTINCT job_id) FROM results")[0]
-    answered = len([t for t in ids if not t.endswith("-retry")])
-    print(f"# jobs rows {sum(n for _, n in per_name)} for {expected} cases submitted ({answered} answered 200/202); "
-          f"lost (no row) {expected - len(per_name)}; bodies with >1 row {sum(1 for _, n in per_name if n > 1)}; "
-          f"keys with >1 row {sum(1 for _, n in per_key if n > 1)}; retries answered another job "
-          f"{sum(1 for t in ids if t.endswith('-retry'))}")
+    answered = {t: i for t, i in ids.items() if not t.endswith("-retry")}
+    print(f"# {expected} cases sent, {len(answered)} answered 200/202, {len(rows)} job rows; "
+          f"LOST (answered, no row) {len(set(answered.values()) - in_db)}; "
+          f"DOUBLED bodies {sum(1 for n in per_name.values() if n > 1)}, keys {sum(1 for n in per_key.values() if n > 1)}, "
+          f"retries answered another job {len(ids) - len(answered)}")
     print(f"# statuses {statuses}; results {results[0]} rows for {results[1]} jobs; "
           f"not final at the end {sum(1 for s in status.values() if s not in FINAL)}")
-
 
 if __name__ == "__main__":
     raise SystemExit(main())
