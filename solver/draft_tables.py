@@ -45,6 +45,7 @@ from typing import Callable
 
 import numpy as np
 
+from .errors import NonFiniteError
 from .hull import Hull
 
 __all__ = [
@@ -136,7 +137,9 @@ def default_section_solver(
         if len(contours) > _SOLVE_BATCH:  # larger batches run slower (influence arrays out of cache)
             return np.concatenate([solve_all(contours[i : i + _SOLVE_BATCH], omega_e, k)
                                    for i in range(0, len(contours), _SOLVE_BATCH)])
-        res = compute_sections(contours, np.array([omega_e]), rho=rho, g=g, method=method, n_panels=n_panels)
+        # checked by _hydro_quantities, which knows each contour's station and waterline
+        res = compute_sections(contours, np.array([omega_e]), rho=rho, g=g, method=method, n_panels=n_panels,
+                               check_finite=False)
         psi = res.phi[1, :, 0, :]  # heave, (n_sec, 2 n_panels): port half then starboard mirror
         n = res.n_panels
         weight = np.exp(k * res.zm) * res.nz * res.length
@@ -265,6 +268,17 @@ def _hydro_quantities(
         for q, v in (("a33", res["a33"]), ("b33", res["b33"]), ("swell_re", sw.real), ("swell_im", sw.imag),
                      ("diff_re", df.real), ("diff_im", df.imag)):
             out[_HYDRO.index(q), owners] = v
+    bad = ~np.isfinite(out)
+    if bad.any():
+        q, m = (int(v[0]) for v in np.nonzero(bad))
+        i = int(stations[m])
+        st = hull.stations[i]
+        raise NonFiniteError(
+            f"/hull/stations/{i}/offsets",
+            f"draft tables of the time domain: station {i} (x = {st.x:.6g} m) gave a non-finite "
+            f"{_HYDRO[q]} with the waterline at z = {zw[m]:.6g} m (omega_e = {omega_e:.4g} rad/s): its wetted "
+            "contour at that draft touches or folds onto itself; check the station's offsets from keel to deck",
+        )
     return out
 
 
@@ -387,8 +401,13 @@ class DraftTable:
     def ensure_range(self, delta_lo: np.ndarray, delta_hi: np.ndarray) -> int:
         """:meth:`ensure` for waterline offsets ``delta_lo[i] .. delta_hi[i]`` (m) of every station."""
         h, l0 = self.step, float(self.levels[0])
-        lo = np.floor((np.asarray(delta_lo, dtype=float) - l0) / h + 1e-9).astype(np.intp)
-        hi = np.ceil((np.asarray(delta_hi, dtype=float) - l0) / h - 1e-9).astype(np.intp)
+        n_lev = len(self.levels)
+        lo = np.floor((np.asarray(delta_lo, dtype=float) - l0) / h + 1e-9)
+        hi = np.ceil((np.asarray(delta_hi, dtype=float) - l0) / h - 1e-9)
+        # in range before the cast; a NaN offset (a reach the caller could not compute) asks
+        # for nothing (lo above the grid, hi below it), never for a garbage index
+        lo = np.nan_to_num(np.clip(lo, -1.0, n_lev), nan=n_lev).astype(np.intp)
+        hi = np.nan_to_num(np.clip(hi, -1.0, n_lev), nan=-1.0).astype(np.intp)
         return self.ensure(lo, hi)
 
     def _need(self, j: np.ndarray) -> None:
@@ -402,7 +421,7 @@ class DraftTable:
     def _cell(self, delta: np.ndarray, *, values: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         h = self.levels[1] - self.levels[0]
         u = (delta - self.levels[0]) / h
-        j = np.minimum(np.maximum(np.floor(u), 0.0), len(self.levels) - 2).astype(np.intp)
+        j = np.fmin(np.fmax(np.floor(u), 0.0), len(self.levels) - 2).astype(np.intp)  # NaN -> cell 0
         f = u - j
         fc = np.minimum(np.maximum(f, 0.0), 1.0)
         if values and not self._ready[self._base + j].all():
@@ -456,7 +475,7 @@ class DraftTable:
 
         With ``slope``, also d a33 / d delta (kg/m^2) of the cell, 0 beyond the grid."""
         n = len(self._base)
-        uc = np.minimum(np.maximum(u, 0.0), self._u_max)
+        uc = np.fmin(np.fmax(u, 0.0), self._u_max)  # fmax drops NaN: a valid cell, the NaN stays in u
         j = uc.astype(np.intp)  # floor, uc >= 0
         fc = uc - j
         rows = self._base2 + j

@@ -7,6 +7,10 @@ indices of the JSON arrays.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
+
+import numpy as np
+
 
 class SolverError(ValueError):
     """Invalid input to the solver.
@@ -33,6 +37,33 @@ class SolverError(ValueError):
 
 class HullError(SolverError):
     """Invalid hull geometry or loading (offsets, draft, trim)."""
+
+
+class NonFiniteError(SolverError):
+    """A solver stage produced NaN or infinity from input the validation accepted.
+
+    Raised by the stage that computed the numbers (:func:`first_non_finite` finds them), with
+    the stage and the station in the message and the station's pointer, so that a client
+    learns where, instead of a result that cannot be stored or an internal error.
+    """
+
+
+def first_non_finite(values: Mapping[str, object]) -> tuple[str, tuple[int, ...]] | None:
+    """Name and index of the first NaN or infinite element among named arrays, None if all finite.
+
+    ``values`` maps a quantity name to an array (complex allowed; None entries are skipped);
+    the index is that of the element in its own array (e.g. ``(section, omega)``).
+    """
+    for name, value in values.items():
+        if value is None:
+            continue
+        a = np.asarray(value)
+        if a.dtype.kind not in "fc":
+            continue
+        bad = ~np.isfinite(a)
+        if bad.any():
+            return name, tuple(int(i) for i in np.unravel_index(int(np.flatnonzero(bad)[0]), a.shape))
+    return None
 
 
 def escape_pointer_token(token: str | int) -> str:

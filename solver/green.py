@@ -179,6 +179,13 @@ def image_wave_terms(u: np.ndarray, nu: np.ndarray):
     return P, P_int, Q, Q_int
 
 
+def _v_log_v(v: np.ndarray, log_v: np.ndarray) -> np.ndarray:
+    """``v ln v`` with its limit 0 at ``v = 0``."""
+    with np.errstate(invalid="ignore"):
+        out = v * log_v
+    return np.where(v == 0, 0.0, out)
+
+
 def rankine_panel(zeta: np.ndarray, s_a: np.ndarray, s_b: np.ndarray):
     """Integral of ``ln|zeta - s|`` over the straight panel ``s_a -> s_b`` and its gradient.
 
@@ -189,19 +196,24 @@ def rankine_panel(zeta: np.ndarray, s_a: np.ndarray, s_b: np.ndarray):
 
     Returns
     -------
-    R : real, ``int ln|zeta - s| |ds|`` (m ln m).
+    R : real, ``int ln|zeta - s| |ds|`` (m ln m); finite at the panel's end points too (the
+    limit ``v ln v -> 0``: a field point on another panel's node, as where a contour touches
+    itself, gave ``0 * log(0) = NaN``).
     dR : complex ``dH/dzeta`` of the analytic function with ``Re H = R``; the derivative along
     a unit normal ``n`` is ``Re((n_y + i n_z) dR)``. On the panel itself the branch is
-    ambiguous: callers set the normal derivative there (``pi`` from the fluid side).
+    ambiguous: callers set the normal derivative there (``pi`` from the fluid side). At an end
+    point it is infinite (the gradient of a line source's potential is log-singular there).
     """
     length = np.abs(s_b - s_a)
     tau_c = np.conj(s_b - s_a) / length
     v_a = (zeta - s_a) * tau_c           # rotated: the panel lies along the real axis
     v_b = v_a - length
-    log_a = np.log(v_a)
-    log_b = np.log(v_b)
-    R = -((v_b * log_b - v_b) - (v_a * log_a - v_a)).real
-    dR = -(log_b - log_a) * tau_c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_a = np.log(v_a)
+        log_b = np.log(v_b)
+    R = -(_v_log_v(v_b, log_b) - v_b - _v_log_v(v_a, log_a) + v_a).real
+    with np.errstate(invalid="ignore"):
+        dR = -(log_b - log_a) * tau_c
     return R, dR
 
 

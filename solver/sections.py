@@ -46,6 +46,7 @@ from typing import Sequence
 
 import numpy as np
 
+from solver.errors import NonFiniteError, first_non_finite
 from solver.green import image_wave_terms, rankine_panel
 
 #: default panels per half contour (body) for the Frank method; see tests/validation for the
@@ -537,7 +538,7 @@ def _clamped_omega(omega: np.ndarray, half_beam: np.ndarray, g: float,
 def compute_sections(contours: Sequence[tuple[np.ndarray, np.ndarray]], omega,
                      *, rho: float = 1025.0, g: float = 9.80665, method: str = "frank",
                      n_panels: int | None = None, cache: "SectionCache | None" = None,
-                     n_lid: int | None = None) -> SectionSet:
+                     n_lid: int | None = None, check_finite: bool = True) -> SectionSet:
     """Added mass, damping and radiation potentials of 2D sections at all frequencies.
 
     Parameters
@@ -551,6 +552,10 @@ def compute_sections(contours: Sequence[tuple[np.ndarray, np.ndarray]], omega,
     n_panels : body panels per half contour (default :data:`DEFAULT_PANELS`).
     cache : optional :class:`SectionCache`; a hit returns the stored result.
     n_lid : interior free-surface panels per half (irregular-frequency removal); 0 = off.
+    check_finite : raise :class:`solver.errors.NonFiniteError` naming the section (as
+        ``/hull/stations/<i>/offsets``: contour i is station i, as in the strip theory) if a
+        coefficient or potential is NaN or infinite; callers whose contours are not the
+        stations in order (the draft tables) pass False and check with their own names.
 
     Returns
     -------
@@ -573,6 +578,9 @@ def compute_sections(contours: Sequence[tuple[np.ndarray, np.ndarray]], omega,
     props = np.zeros((len(contours), 3))
     valid = np.ones(len(contours), bool)
     for i, (y, z) in enumerate(contours):       # per-section geometry prep: cheap, O(points)
+        if check_finite and not (np.isfinite(y).all() and np.isfinite(z).all()):
+            raise NonFiniteError(f"/hull/stations/{i}/offsets", f"2D section hydrodynamics ({method}): the "
+                                 f"wetted contour of station {i} has non-finite points (from the stage before)")
         if _degenerate(y, z):
             valid[i] = False
             warnings.append(f"section {i}: dry or degenerate (zero breadth, draft or area): "
@@ -593,9 +601,39 @@ def compute_sections(contours: Sequence[tuple[np.ndarray, np.ndarray]], omega,
     result = _coefficient_set(nodes, omega[None, :].repeat(len(contours), 0), omega_eff,
                               valid, props, rho, g, method, warnings, n_lid)
     result = _replace_omega(result, omega)
+    if check_finite:
+        bad = first_non_finite(finite_fields(result))
+        if bad is not None:
+            name, (i, *rest) = bad
+            raise NonFiniteError(f"/hull/stations/{i}/offsets", non_finite_message(
+                f"station {i}", name, omega[rest[0]] if name in SECTION_COEFFICIENTS else None, method))
     if cache is not None:
         cache.put(key, result)
     return result
+
+
+#: The SectionSet fields (n_sections, n_omega) that the strip theory and the draft tables read.
+SECTION_COEFFICIENTS = ("a22", "b22", "a33", "b33", "a44", "b44", "a24", "b24", "a42", "b42")
+
+
+def finite_fields(result: SectionSet) -> dict[str, np.ndarray]:
+    """The arrays of a result whose first axis is the section, for :func:`first_non_finite`:
+    coefficients, panel geometry, far-field amplitudes (moved to section-first) and potentials."""
+    out = {name: getattr(result, name) for name in SECTION_COEFFICIENTS}
+    out.update({name: getattr(result, name) for name in ("ym", "zm", "ny", "nz", "length")})
+    if result.abar is not None:
+        out["abar"] = np.moveaxis(result.abar, 0, 1)
+    if result.phi is not None:
+        out["phi"] = np.moveaxis(result.phi, 0, 1)
+    return out
+
+
+def non_finite_message(where: str, name: str, omega: float | None, method: str) -> str:
+    """What a client is told when the section solver gives NaN or infinity for a section."""
+    at = f" at omega = {omega:.4g} rad/s" if omega is not None else ""
+    return (f"2D section hydrodynamics ({method}): {where} gave a non-finite {name}{at}: its wetted "
+            "contour touches or folds onto itself (a collocation point on another panel's node); "
+            "check the station's offsets from keel to deck")
 
 
 def _replace_omega(result: SectionSet, omega: np.ndarray) -> SectionSet:

@@ -708,7 +708,10 @@ class StripBatch:
             d4 = (self._geo @ vec.T[..., None])[..., 0]
             col = _col
         u = d4[:, : 2 * n]
-        uc = np.minimum(np.maximum(u, 0.0), self._cap)  # (np.clip costs twice as much)
+        # (np.clip costs twice as much); fmax maps NaN to 0, so a diverged state reads a valid
+        # cell (its NaN stays in u and in the forces, and the integrator reports it), never an
+        # IndexError from a NaN cast to an index
+        uc = np.fmin(np.fmax(u, 0.0), self._cap)
         j = uc.astype(np.intp)  # floor, uc >= 0
         fc = uc - j
         rows = self._base2 + j
