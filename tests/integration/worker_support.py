@@ -58,6 +58,9 @@ def wait_until(predicate: Callable[[], Any], timeout: float, what: str,
 class WorkerProcess:
     """One ``seakeep worker`` subprocess (its own process group), logging to a file."""
 
+    #: the script run as the worker (a subclass may bring its own seams: tests/integration/fault_support.py)
+    script = Path(__file__).resolve()
+
     def __init__(self, env: dict[str, str], log_path: Path, pool: str = "solo",
                  concurrency: int = 1) -> None:
         self.log_path = log_path
@@ -66,7 +69,7 @@ class WorkerProcess:
         inherited = {k: v for k, v in os.environ.items() if not k.startswith("SEAKEEP_")}
         full_env = {**inherited, **env, "PYTHONUNBUFFERED": "1"}
         self.proc = subprocess.Popen(
-            [sys.executable, str(Path(__file__).resolve()), "worker", "--pool", pool,
+            [sys.executable, str(self.script), "worker", "--pool", pool,
              "--concurrency", str(concurrency), "--loglevel", "info"],
             cwd=PROJECT_ROOT, env=full_env, stdout=self._log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, start_new_session=True,
@@ -115,16 +118,18 @@ class WorkerProcess:
 class Workers:
     """Starts workers for one test and makes sure each one is gone when the test ends."""
 
-    def __init__(self, base_env: dict[str, str], log_dir: Path) -> None:
+    def __init__(self, base_env: dict[str, str], log_dir: Path,
+                 process_class: type[WorkerProcess] = WorkerProcess) -> None:
         self.base_env = base_env
         self.log_dir = log_dir
+        self.process_class = process_class
         self.started: list[WorkerProcess] = []
 
     def start(self, wait: bool = True, pool: str = "solo", **env: str) -> WorkerProcess:
         """Start a worker with the base settings plus ``env`` (``SEAKEEP_*`` overrides)."""
         n = len(self.started) + 1
-        worker = WorkerProcess({**self.base_env, **env}, self.log_dir / f"worker-{n}.log",
-                               pool=pool)
+        worker = self.process_class({**self.base_env, **env}, self.log_dir / f"worker-{n}.log",
+                                    pool=pool)
         self.started.append(worker)
         return worker.wait_ready() if wait else worker
 
