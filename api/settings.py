@@ -65,6 +65,10 @@ class Settings(BaseSettings):
     max_sea_states: int = Field(50, gt=0, description="most sea states per case")
     max_points: int = Field(50, gt=0, description="most points (motions, wetness, slamming) per case")
     max_sea_state_points: int = Field(500, gt=0, description="most sea states * points per case")
+    max_result_bytes: int = Field(
+        256 * MIB, gt=0, description="largest result a job may store, bytes (its arrays uncompressed, "
+        "api.results.limits): a case whose grid (speeds x headings x frequencies, added-resistance methods, "
+        "include_sections) is estimated larger is refused at submission with a 422")
 
     # job execution (read by the worker)
     job_time_limit_s: float = Field(1800.0, gt=0, description="soft time limit of one job, s")

@@ -321,6 +321,7 @@ def solve_strip(
     n_panels: int | None = None,
     grid_ratio: float = 1.08,
     lateral_floor: float | None = LATERAL_FLOOR_NONDIM,
+    section_omega_max: float | None = None,
 ) -> StripResult:
     """Six-DOF motion RAOs by STF strip theory (module docstring).
 
@@ -362,6 +363,11 @@ def solve_strip(
         Nondimensional floor w sqrt(L/g) of the encounter frequency at which the sway-roll-yaw
         and surge equations are solved (module docstring); None or 0 for the free linear response
         (then only the 0.1 sqrt(g/L) floor of every mode applies).
+    section_omega_max : float, optional
+        Highest frequency the 2D section grid must cover (rad/s); default the largest |omega_e|
+        of these cases. A caller that solves a grid in blocks of speeds passes the whole grid's
+        largest |omega_e|, so that every block interpolates one 2D solution (one cache entry)
+        instead of solving the sections again on its own, shorter grid (same lattice points).
 
     Returns
     -------
@@ -422,7 +428,8 @@ def solve_strip(
     )
 
     _report(progress, 0.05, "2D sections")
-    grid = frequency_lattice(w_floor, float(np.abs(w_use).max()) * 1.0001, grid_ratio)
+    w_top = max(float(np.abs(w_use).max()), float(section_omega_max or 0.0))
+    grid = frequency_lattice(w_floor, w_top * 1.0001, grid_ratio)
     contours = hull.wetted_contours(relative=True)
     sections = compute_sections(
         contours, grid, rho=rho, g=g, method=section_method, n_panels=n_panels, cache=section_cache

@@ -22,7 +22,6 @@ contract) open their own ``api.db.session.session_scope``.
 """
 from __future__ import annotations
 
-import json
 import logging
 from datetime import datetime, timedelta
 from typing import Any
@@ -30,8 +29,9 @@ from typing import Any
 from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
-from api.db.models import FINISHED_STATUSES, Job, Result, utcnow
+from api.db.models import FINISHED_STATUSES, Job, utcnow
 from api.db.session import session_scope
+from api.results.store import add_result
 from api.settings import Settings, get_settings
 
 log = logging.getLogger(__name__)
@@ -157,12 +157,12 @@ def heartbeat(job_id: str, progress: float | None = None, message: str | None = 
 
 def succeed(job_id: str, document: dict[str, Any], *, attempt: int | None = None,
             settings: Settings | None = None) -> bool:
-    """Store ``document`` as the job's result and mark it succeeded, in ONE transaction.
+    """Store ``document`` as the job's result and mark it succeeded, in ONE transaction
+    (its numpy arrays become ``result_arrays`` rows: :func:`api.results.store.add_result`).
 
     Returns False (and stores nothing) when the row is no longer this run's.
     """
     now = utcnow()
-    body = json.dumps(document, separators=(",", ":"), allow_nan=False)
     with session_scope(settings) as session:
         changed = session.execute(
             update(Job).where(*_owned(job_id, attempt))
@@ -173,8 +173,7 @@ def succeed(job_id: str, document: dict[str, Any], *, attempt: int | None = None
         if changed != 1:
             log.warning("job %s: result of attempt %s discarded (row not owned)", job_id, attempt)
             return False
-        session.add(Result(job_id=job_id, document=document, created_at=now,
-                           size_bytes=len(body.encode())))
+        add_result(session, job_id, document, now)  # skeleton + one row per array (api.results.store)
     return True
 
 

@@ -31,6 +31,8 @@ from solver.hydrostatics import hydrostatics
 from solver.mass import MassProperties
 from solver.sections import SectionCache
 from solver.speedloss import METHOD as SPEED_LOSS_METHOD
+from worker.speed_blocks import (drop_intermediates, encounter_frequencies, merge_resistances, merge_strips,
+                                 speed_blocks)
 
 Progress = Callable[[float, str], None]
 
@@ -67,40 +69,54 @@ def wave_frequencies(conditions: dict[str, Any], lpp: float, g: float) -> np.nda
     return np.sqrt(2.0 * np.pi * g / (ratios * lpp))
 
 
-def _lists(a: np.ndarray) -> list:
-    return np.asarray(a, dtype=float).tolist()
+def _array(a: np.ndarray) -> np.ndarray:
+    """An array member of the result document: float64 numpy (the store keeps it binary;
+    :func:`run_case` turns the document into nested lists)."""
+    return np.asarray(a, dtype=float)
 
 
 def raos_document(strip: Any, lpp: float, g: float) -> dict[str, Any]:
-    """``result["raos"]``: coordinates and {amplitude, phase_deg} per DOF, [speed][heading][omega]."""
+    """``result["raos"]``: coordinates and {amplitude, phase_deg} per DOF, [speed][heading][omega]
+    (numpy arrays)."""
     doc: dict[str, Any] = {
-        "speed": _lists(strip.speed),
-        "heading_deg": _lists(strip.heading_deg),
-        "omega": _lists(strip.omega),
-        "wavelength_ratio": _lists(2.0 * np.pi / (strip.k * lpp)),
-        "omega_e": _lists(strip.omega_e),
+        "speed": _array(strip.speed),
+        "heading_deg": _array(strip.heading_deg),
+        "omega": _array(strip.omega),
+        "wavelength_ratio": _array(2.0 * np.pi / (strip.k * lpp)),
+        "omega_e": _array(strip.omega_e),
     }
     amplitude, phase = np.abs(strip.motions), np.degrees(np.angle(strip.motions))
     for i, name in enumerate(DOFS):
-        doc[name] = {"amplitude": _lists(amplitude[i]), "phase_deg": _lists(phase[i])}
+        doc[name] = {"amplitude": _array(amplitude[i]), "phase_deg": _array(phase[i])}
     # Nondimensional rotations per wave slope k*zeta_a (PNA's pitch/(k zeta_a)).
-    doc["pitch_over_k_zeta"] = _lists(amplitude[4] / strip.k)
-    doc["roll_over_k_zeta"] = _lists(amplitude[3] / strip.k)
+    doc["pitch_over_k_zeta"] = _array(amplitude[4] / strip.k)
+    doc["roll_over_k_zeta"] = _array(amplitude[3] / strip.k)
     doc["roll_damping"] = {
         "method": strip.roll_damping_method,
         "wave_amplitude": float(strip.wave_amplitude),
-        "b44_viscous": _lists(strip.roll_damping_b44),
+        "b44_viscous": _array(strip.roll_damping_b44),
     }
     return doc
 
 
 def sections_document(strip: Any) -> dict[str, Any]:
     """``result["sections"]`` (``options.include_sections``): sectional coefficients at the
-    encounter frequencies, [section][speed][heading][omega], per unit length, SI."""
-    doc: dict[str, Any] = {"x": _lists(strip.x)}
+    encounter frequencies, [section][speed][heading][omega], per unit length, SI (numpy arrays)."""
+    doc: dict[str, Any] = {"x": _array(strip.x)}
     for name, values in strip.sectional.items():
-        doc[name] = _lists(values)
+        doc[name] = _array(values)
     return doc
+
+
+def resistance_document(resistance: Any) -> dict[str, Any]:
+    """``result["added_resistance"]`` without its normalisation: the recommended method and, per
+    method, ``raw_per_zeta2`` (N/m^2), ``sigma_aw`` (-) and ``valid`` [s][h][w] as numpy arrays
+    (the names and order of ``AddedResistanceResult.to_dict``, which gives nested lists)."""
+    return {"recommended": resistance.recommended, "methods": {
+        name: {"raw_per_zeta2": np.asarray(raw, dtype=float),
+               "sigma_aw": np.asarray(resistance.sigma_aw[name], dtype=float),
+               "valid": np.asarray(resistance.valid[name], dtype=bool)}
+        for name, raw in resistance.methods.items()}}
 
 
 def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
@@ -113,21 +129,39 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
     options = (spec.get("analysis") or {}).get("options") or {}
     omegas = wave_frequencies(conditions, hull.lpp, g)
     order = np.argsort(omegas)
-    strip = solve_strip(
-        hull, mass,
-        speeds=conditions.get("speeds", [0.0]),
-        headings_deg=conditions["headings_deg"],
-        omegas=omegas[order],
-        rho=rho, g=g,
-        section_method=options.get("section_method", "frank"),
-        roll_damping=options.get("roll_damping"),
-        wave_amplitude=float(options.get("wave_amplitude") or min(1.0, hull.lpp / 100.0)),
-        transom_terms=bool(options.get("transom_terms", False)),
-        **({"lateral_floor": options["lateral_floor"]} if "lateral_floor" in options else {}),
-        depth=(spec.get("environment") or {}).get("depth"),
-        progress=_scaled(progress, 0.05, 0.70),
-        section_cache=SECTION_CACHE,
-    )
+    speeds = list(conditions.get("speeds", [0.0]))
+    keep_sections = bool(options.get("include_sections"))
+    blocks = speed_blocks(len(speeds), len(conditions["headings_deg"]) * omegas.size)
+    # every block interpolates the 2D sections of the whole grid (one solution, one cache entry)
+    omega_e_max = float(np.abs(encounter_frequencies(omegas, np.asarray(speeds, dtype=float),
+                                                     conditions["headings_deg"], g)).max())
+    strips, resistances = [], []
+    for j, block in enumerate(blocks):  # one block unless the grid is large (worker.speed_blocks)
+        start, span = 0.05 + 0.80 * j / len(blocks), 0.80 / len(blocks)
+        strip = solve_strip(
+            hull, mass,
+            speeds=speeds[block],
+            headings_deg=conditions["headings_deg"],
+            omegas=omegas[order],
+            rho=rho, g=g,
+            section_method=options.get("section_method", "frank"),
+            roll_damping=options.get("roll_damping"),
+            wave_amplitude=float(options.get("wave_amplitude") or min(1.0, hull.lpp / 100.0)),
+            transom_terms=bool(options.get("transom_terms", False)),
+            **({"lateral_floor": options["lateral_floor"]} if "lateral_floor" in options else {}),
+            depth=(spec.get("environment") or {}).get("depth"),
+            **({"section_omega_max": omega_e_max} if len(blocks) > 1 else {}),
+            progress=_scaled(progress, start, start + 0.65 / 0.80 * span),
+            section_cache=SECTION_CACHE,
+        )
+        progress(start + 0.65 / 0.80 * span, "added resistance" if len(blocks) == 1
+                 else f"added resistance, speeds {block.start + 1}-{block.stop} of {len(speeds)}")
+        resistances.append(added_resistance(strip, hull, rho=rho, g=g,
+                                            methods=options.get("added_resistance_methods")))
+        strips.append(strip if len(blocks) == 1 else drop_intermediates(strip, keep_sections))
+        del strip  # the next block's intermediates replace this one's
+    strip, resistance = merge_strips(strips, keep_sections), merge_resistances(resistances)
+    del strips, resistances
     result["warnings"] += strip.warnings
     result["raos"] = raos_document(strip, hull.lpp, g)
     methods["sections"] = options.get("section_method", "frank")
@@ -135,12 +169,10 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
     methods["roll_damping"] = strip.roll_damping_method
     methods["lateral_motions"] = strip.lateral_model
     methods["surge"] = strip.surge_model
-    if options.get("include_sections"):
+    if keep_sections:
         result["sections"] = sections_document(strip)
 
-    progress(0.70, "added resistance")
-    resistance = added_resistance(strip, hull, rho=rho, g=g, methods=options.get("added_resistance_methods"))
-    result["added_resistance"] = resistance.to_dict()
+    result["added_resistance"] = resistance_document(resistance)
     result["added_resistance"]["normalisation"] = {"beam": float(resistance.beam), "lpp": float(resistance.lpp)}
     result["warnings"] += resistance.warnings
     methods["added_resistance"] = resistance.recommended
@@ -333,7 +365,19 @@ def point_warnings(points: Any, hull: Hull) -> list[str]:
 
 
 def run_case(spec: dict[str, Any], progress: Progress | None = None) -> dict[str, Any]:
-    """Run one case document and return the v1 result document.
+    """Run one case document and return the v1 result document (nested lists: plain JSON data).
+
+    :func:`run_case_arrays` with its numpy arrays turned into lists; the worker stores the
+    arrays themselves (:mod:`api.results.store`).
+    """
+    from api.results.arrays import plain
+
+    return plain(run_case_arrays(spec, progress))
+
+
+def run_case_arrays(spec: dict[str, Any], progress: Progress | None = None) -> dict[str, Any]:
+    """Run one case document and return the v1 result document, its large members (RAOs,
+    added resistance, sectional coefficients) as numpy arrays [s][h][w].
 
     Parameters
     ----------

@@ -19,7 +19,6 @@ worker earns another attempt (redelivery / the sweeper, up to ``max_attempts``).
 """
 from __future__ import annotations
 
-import json
 import logging
 import time
 from collections.abc import Callable
@@ -28,6 +27,7 @@ from typing import Any, Literal
 
 from billiard.exceptions import SoftTimeLimitExceeded, TimeLimitExceeded
 
+from api.results.store import check_strict_json
 from solver.errors import SolverError
 from worker.lifecycle import problem_type
 
@@ -47,7 +47,8 @@ class JobTimeLimitExceeded(Exception):
 
 @dataclass(frozen=True)
 class Outcome:
-    """How a run ended: the status, and the result document or the error."""
+    """How a run ended: the status, and the result document or the error (the document's
+    large members may be numpy arrays: ``worker.pipeline.run_case_arrays``)."""
 
     status: Literal["succeeded", "failed", "cancelled"]
     document: dict[str, Any] | None = None
@@ -136,7 +137,7 @@ def run_spec(spec: dict[str, Any], progress: Progress | None = None, *,
     # The result must be strict JSON (no NaN/Infinity) to be stored and served: a document
     # that is not fails here, as an internal error, not later in the database.
     try:
-        json.dumps(document, allow_nan=False)
+        check_strict_json(document)
     except ValueError:
         log.exception("result document is not strict JSON")
         return Outcome("failed", error=internal_error(NOT_STRICT_JSON))

@@ -25,7 +25,6 @@ child dies mid-job, the main process re-queues its job at once (:class:`JobReque
 """
 from __future__ import annotations
 
-import json
 import logging
 import os
 import socket
@@ -38,19 +37,13 @@ from celery import Task, shared_task, signals
 from celery.worker.request import Request
 
 from api.db.session import is_unavailable
+from api.results.limits import ResultTooLarge, check_result_size
 from api.settings import Settings, get_settings
 from worker import lifecycle
 from worker.celery_app import RUN_JOB_TASK
 from worker.runner import Outcome, internal_error, run_spec, time_limit_error
 
 log = logging.getLogger(__name__)
-
-MIB = 1024 * 1024
-
-#: Largest result document stored, bytes of compact JSON. A module constant, not a setting:
-#: api/settings.py has none yet (64 MiB stays well inside PostgreSQL's 1 GB jsonb limit and
-#: what one API response should carry).
-MAX_RESULT_BYTES = 64 * MIB
 
 #: Least time between two progress writes from checkpoints, s (the heartbeat thread
 #: writes the latest progress anyway; this only bounds the write rate of fast loops).
@@ -150,8 +143,11 @@ def execute_job(job_id: str, settings: Settings | None = None,
             return "skipped"
         attempt, spec = job.attempts, job.spec
 
-    with JobReporter(job_id, attempt, settings) as reporter:
-        outcome = run_spec(spec, reporter, time_limit_s=settings.job_time_limit_s)
+    from worker import pipeline
+
+    with JobReporter(job_id, attempt, settings) as reporter:  # arrays stay numpy: the store keeps them binary
+        outcome = run_spec(spec, reporter, time_limit_s=settings.job_time_limit_s,
+                           run_case=lambda case, progress: pipeline.run_case_arrays(case, progress))
     return record(job_id, attempt, outcome, settings)
 
 
@@ -183,7 +179,8 @@ def record(job_id: str, attempt: int, outcome: Outcome, settings: Settings) -> s
     """Store ``outcome`` in the job row (fenced by ``attempt``); returns the status.
 
     A database that is unreachable is waited for (:func:`retry_while_unavailable`). A result
-    that cannot be stored otherwise (larger than ``MAX_RESULT_BYTES``, or any error while
+    that cannot be stored otherwise (larger than ``Settings.max_result_bytes``, which the
+    submission check estimates beforehand, or any error while
     storing it) fails the job with "the result could not be stored: ..." instead of leaving
     the row running (which the sweeper would retry and finally call "worker lost").
     """
@@ -198,11 +195,7 @@ def _record_once(job_id: str, attempt: int, outcome: Outcome, settings: Settings
     """One try of :func:`record`'s write (``ResultTooLarge`` or a database error raise)."""
     if outcome.status == "succeeded":
         assert outcome.document is not None
-        size = len(json.dumps(outcome.document, separators=(",", ":"), allow_nan=False))
-        if size > MAX_RESULT_BYTES:
-            raise ResultTooLarge(f"the result document is {size / MIB:.1f} MiB, more than the "
-                                 f"{MAX_RESULT_BYTES / MIB:g} MiB a result may have; "
-                                 "ask for fewer frequencies, headings, speeds or sea states")
+        check_result_size(outcome.document, settings)
         stored = lifecycle.succeed(job_id, outcome.document, attempt=attempt, settings=settings)
     elif outcome.status == "cancelled":
         stored = lifecycle.cancelled(job_id, attempt=attempt, settings=settings)
@@ -211,10 +204,6 @@ def _record_once(job_id: str, attempt: int, outcome: Outcome, settings: Settings
     log.info("job %s: attempt %d %s%s", job_id, attempt, outcome.status,
              "" if stored else " (not recorded: the row has moved on)")
     return outcome.status if stored else "skipped"
-
-
-class ResultTooLarge(Exception):
-    """The result document is over ``MAX_RESULT_BYTES``."""
 
 
 def _record_storage_failure(job_id: str, attempt: int, exc: Exception, settings: Settings) -> str:

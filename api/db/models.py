@@ -20,6 +20,7 @@ from sqlalchemy import (
     ForeignKey,
     Index,
     Integer,
+    LargeBinary,
     MetaData,
     String,
     Text,
@@ -170,6 +171,32 @@ class Result(Base):
     document: Mapped[dict[str, Any]] = mapped_column(JSONType)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
     size_bytes: Mapped[int] = mapped_column(Integer, default=0)
+    #: "document": ``document`` is the whole v1 document (rows written before migration 0003);
+    #: "arrays": ``document`` is the skeleton and the arrays are ``result_arrays`` rows
+    #: (api.results.store).
+    storage: Mapped[str] = mapped_column(String(20), default="document", server_default="document")
+
+
+class ResultArray(Base):
+    """One chunk of one named array of a job's result (api.results.store).
+
+    ``dims`` names the dimensions (``["speed", "heading_deg", "omega"]``), ``shape`` and
+    ``dtype`` (NumPy ``dtype.str``) describe the chunk, ``data`` is its ``codec`` bytes
+    (``npy+zlib``). A chunk holds rows ``start``.. of the first dimension; chunk 0 at start 0 is
+    the whole array unless the array was written in chunks.
+    """
+
+    __tablename__ = "result_arrays"
+
+    job_id: Mapped[str] = mapped_column(String(36), ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
+    name: Mapped[str] = mapped_column(String(300), primary_key=True)
+    chunk: Mapped[int] = mapped_column(Integer, primary_key=True, default=0)
+    start: Mapped[int] = mapped_column(Integer, default=0)
+    dims: Mapped[list[str]] = mapped_column(JSONType)
+    shape: Mapped[list[int]] = mapped_column(JSONType)
+    dtype: Mapped[str] = mapped_column(String(20))
+    codec: Mapped[str] = mapped_column(String(20))
+    data: Mapped[bytes] = mapped_column(LargeBinary)
 
 
 class IdempotencyKey(Base):

@@ -12,7 +12,7 @@ from api.jobs.schemas import JobOut, JobPage, JobStatus
 from api.jobs.views import job_out
 from api.openapi_docs import BODY_PROBLEMS, PROBLEM_RESPONSES, location_doc, problem_doc, problems
 from api.pagination import CURSOR_MAX_LENGTH, CURSOR_PATTERN, DEFAULT_LIMIT, MAX_LIMIT
-from api.results.csv_export import to_csv
+from api.results import views as result_views
 from api.schemas.case import CaseIn
 
 router = APIRouter(prefix="/v1/jobs", tags=["jobs"], responses=PROBLEM_RESPONSES)
@@ -84,19 +84,22 @@ def cancel_job(job_id: JobId, who: WriteKey, session: SessionDep, response: Resp
 
 
 @router.get(
-    "/{job_id}/result", summary="Get the result document (JSON, or long-form CSV)",
-    description="The v1 result document of a succeeded job (409 problem before). `?format=csv` answers "
-    "a long-form table, one row per array element: section, quantity, coordinates (speed in m/s, "
-    "heading_deg, omega in rad/s, ...), value (SI).",
-    responses={**problems(404, 422), 200: {"content": {"application/json": {}, "text/csv": {}}},
+    "/{job_id}/result", summary="Get the result document (JSON, long-form CSV or netCDF)",
+    description="The v1 result document of a succeeded job (409 problem before), streamed. "
+    "`?format=csv` answers a long-form table, one row per array element: section, quantity, coordinates "
+    "(speed in m/s, heading_deg, omega in rad/s, ...), value (SI). `?format=netcdf` answers a CF-1.8 "
+    "netCDF-3 file: one variable per array on the dimensions speed, heading_deg, omega (...), with units. "
+    "`?include=raos.heave,added_resistance` answers only those members (dotted paths into the document; "
+    "raos.speed, raos.heading_deg and raos.omega always come along), in any format; an unknown name is a "
+    "422 listing the allowed ones. See docs/RESULTS.md.",
+    responses={**problems(404, 422), 200: {"content": {"application/json": {}, "text/csv": {},
+                                                       "application/x-netcdf": {}}},
                409: problem_doc("the job has not succeeded (yet)")},
 )
 def get_result(
     job_id: JobId, who: ReadKey, session: SessionDep,
-    format: Annotated[Literal["json", "csv"], Query(description="json (default) or csv")] = "json",
+    format: Annotated[Literal["json", "csv", "netcdf"], Query(description="json (default), csv or netcdf")] = "json",
+    include: Annotated[str | None, Query(max_length=2000, description="comma-separated dotted paths of the "
+                                         "members to answer, e.g. `raos.heave,added_resistance` (default: all)")] = None,
 ) -> Response:
-    document = service.result_document(session, who, job_id)
-    if format == "csv":
-        return Response(to_csv(document), media_type="text/csv; charset=utf-8",
-                        headers={"Content-Disposition": f'attachment; filename="{job_id}.csv"'})
-    return JSONResponse(document)
+    return result_views.answer(session, service.result_row(session, who, job_id), job_id, format, include)

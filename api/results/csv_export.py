@@ -4,15 +4,18 @@ One row per array element: ``section, quantity, <coordinates...>, value``. ``sec
 top-level key (``raos``, ``added_resistance``, ``sea_states``, ...), ``quantity`` the dotted path
 below it (``heave.amplitude``, ``methods.gerritsma_beukelman.raw_per_zeta2``; items of a list of
 objects are named by their ``name`` when they have one). The axes of each quantity come from
-:data:`SECTION_AXES` (DESIGN.md section 2 names them): ``raos`` arrays are [speed][heading][omega]
-and ``wavelength_ratio`` is [omega]; ``added_resistance.methods.*`` are [s][h][w] on the ``raos``
-axes; ``sea_states`` per-speed arrays are [s]; ``flare_study`` arrays are
-[flare][amplitude][omega] and ``original.*`` [amplitude][omega]; ``time_domain`` histories [t].
-Axes are never guessed from array lengths (two axes of the same length swapped coordinates
-before). The axis arrays are looked up in the nearest enclosing object that holds them, then in
-``raos``. Anything undeclared, or whose shape does not fit its declared axes, gets an ``index``
-column. Scalars (``hydrostatics.volume``) are rows without coordinates. Text cells that a
-spreadsheet would run as a formula (a user's name starting with ``= + - @``) are quoted with ``'``.
+:data:`api.results.axes.SECTION_AXES` (DESIGN.md section 2 names them): ``raos`` arrays are
+[speed][heading][omega] and ``wavelength_ratio`` is [omega]; ``added_resistance.methods.*`` are
+[s][h][w] on the ``raos`` axes; ``sea_states`` per-speed arrays are [s]; ``flare_study`` arrays
+are [flare][amplitude][omega] and ``original.*`` [amplitude][omega]; ``time_domain`` histories
+[t]; ``sections`` (``include_sections``) [x][s][h][w]. Axes are never guessed from array lengths.
+Anything undeclared, or whose shape does not fit its declared axes, gets an ``index`` column.
+Scalars (``hydrostatics.volume``) are rows without coordinates. Booleans are 1/0, ``null`` an
+empty cell. Text cells that a spreadsheet would run as a formula (a user's name starting with
+``= + - @``) are quoted with ``'``.
+
+:func:`iter_csv` yields the text piecewise (one block of rows at a time, the rows of an array
+formatted with numpy), so a 100 000-case result streams without one huge Python object.
 """
 from __future__ import annotations
 
@@ -20,127 +23,109 @@ import csv
 import io
 import math
 from collections.abc import Iterator
-from fnmatch import fnmatchcase
 from typing import Any
 
 import numpy as np
 
-#: Per section, (pattern of the quantity path, axis names in array order); the first matching
-#: pattern wins. In patterns an item of a list of objects (a sea state) is ``[]``.
-SECTION_AXES: dict[str, tuple[tuple[str, tuple[str, ...]], ...]] = {
-    "raos": (("wavelength_ratio", ("omega",)), ("*", ("speed", "heading_deg", "omega"))),
-    "added_resistance": (("methods.*", ("speed", "heading_deg", "omega")),),
-    "sea_states": (("[].operability.operable", ("speed", "heading_deg")),
-                   ("[].operability.*", ()), ("[].spectrum.*", ()), ("[].*", ("speed",))),
-    "flare_study": (("original.*", ("amplitudes", "omegas")), ("*", ("flare_deg", "amplitudes", "omegas"))),
-    "time_domain": (("harmonics.*", ()), ("elevation_at_*", ("x",)), ("*", ("t",))),
-}
-#: Names of arrays that are coordinates in the sections above (not quantities themselves).
-AXES = ("speed", "heading_deg", "omega", "flare_deg", "amplitudes", "omegas", "t", "x")
+from api.results.axes import AXES, SECTION_AXES, Leaf, as_array, walk
+
+__all__ = ["AXES", "SECTION_AXES", "FORMULA_START", "iter_csv", "to_csv", "result_rows"]
+
 #: First characters that make a spreadsheet read a cell as a formula (OWASP CSV injection).
 FORMULA_START = ("=", "+", "-", "@")
+#: Rows formatted per yielded block.
+BLOCK_ROWS = 20_000
 
 Row = tuple[str, str, dict[str, float], float]
 
 
-def _numeric_1d(value: Any) -> np.ndarray | None:
-    if not isinstance(value, list) or not value:
-        return None
-    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        return None
-    return np.asarray(value, dtype=float)
+def _coord_names(leaf: Leaf) -> tuple[str, ...]:
+    if leaf.axes is not None:
+        return tuple(name for name, _ in leaf.axes)
+    return () if as_array(leaf.value) is None else ("index",)
 
 
-def _array(value: Any) -> np.ndarray | None:
-    """A rectangular numeric array (None for ragged lists, strings, objects)."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        return None
-    return arr if arr.ndim >= 1 and arr.size else None
+def _columns(leaves: list[Leaf]) -> list[str]:
+    """Coordinate columns in order of first appearance, sorted by :data:`AXES` (``index`` last)."""
+    names: list[str] = []
+    for leaf in leaves:
+        for name in _coord_names(leaf):
+            if name not in names:
+                names.append(name)
+    names.sort(key=lambda n: AXES.index(n) if n in AXES else len(AXES))
+    return names
 
 
-def _declared_axes(section: str, pattern_path: str) -> tuple[str, ...]:
-    for pattern, axes in SECTION_AXES.get(section, ()):
-        if fnmatchcase(pattern_path, pattern):
-            return axes
-    return ()
+def _text_cells(section: str, quantity: str) -> str:
+    out = io.StringIO()
+    csv.writer(out, lineterminator="").writerow([_text(section), _text(quantity)])
+    return out.getvalue()
 
 
-def _resolve(names: tuple[str, ...], shape: tuple[int, ...], scopes: list[dict[str, Any]]) -> list[tuple[str, np.ndarray]] | None:
-    """The declared axes as arrays from the innermost scope holding each; None if they do not fit."""
-    if not names or len(names) != len(shape):
-        return None
-    axes = []
-    for name, n in zip(names, shape):
-        arr = next((a for scope in reversed(scopes) if (a := _numeric_1d(scope.get(name))) is not None), None)
-        if arr is None or len(arr) != n:
-            return None
-        axes.append((name, arr))
-    return axes
+def _fmt_all(values: np.ndarray) -> list[str]:
+    return [_fmt(v) for v in values.tolist()]
 
 
-def _rows(section: str, path: list[str], pattern: list[str], value: Any,
-          scopes: list[dict[str, Any]]) -> Iterator[Row]:
-    if isinstance(value, dict):
-        inner = scopes + [value]
-        for key, item in value.items():
-            if key in AXES and _numeric_1d(item) is not None and section in SECTION_AXES:
-                continue  # a coordinate of its siblings, not a quantity
-            yield from _rows(section, path + [str(key)], pattern + [str(key)], item, inner)
+def _leaf_lines(leaf: Leaf, columns: list[str]) -> Iterator[str]:
+    """The CSV lines of one leaf, in blocks of :data:`BLOCK_ROWS`."""
+    head = _text_cells(leaf.section, leaf.quantity)
+    if not isinstance(leaf.value, (list, np.ndarray)):
+        if math.isfinite(float(leaf.value)):
+            yield head + "," * len(columns) + "," + _fmt(float(leaf.value)) + "\n"
         return
-    quantity = ".".join(path)
-    if isinstance(value, bool) or value is None or isinstance(value, str):
-        return
-    if isinstance(value, (int, float)):
-        if math.isfinite(value):
-            yield section, quantity, {}, float(value)
-        return
-    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-        for i, item in enumerate(value):
-            yield from _rows(section, path + [str(item.get("name", i))], pattern + ["[]"], item, scopes)
-        return
-    arr = _array(value)
-    if arr is None:
-        return
-    axes = _resolve(_declared_axes(section, ".".join(pattern)), arr.shape, scopes)
-    if axes is None:
-        for i, v in enumerate(arr.reshape(-1).tolist()):
-            yield section, quantity, {"index": float(i)}, float(v)
-        return
-    grids = np.meshgrid(*[a for _, a in axes], indexing="ij")
-    names = [n for n, _ in axes]
-    coords = np.stack([g.reshape(-1) for g in grids], axis=1)
-    for point, v in zip(coords.tolist(), arr.reshape(-1).tolist()):
-        yield section, quantity, dict(zip(names, point)), v
+    arr = as_array(leaf.value)
+    assert arr is not None
+    flat = arr.reshape(-1)
+    if leaf.axes is None:
+        axes: list[tuple[str, np.ndarray]] = [("index", np.arange(flat.size, dtype=float))]
+    else:
+        axes = list(leaf.axes)
+    # each coordinate's text once; the rows index them with the array's unravelled indices
+    texts = {name: _fmt_all(values) for name, values in axes}
+    shape = tuple(len(values) for _, values in axes)
+    for start in range(0, flat.size, BLOCK_ROWS):
+        stop = min(start + BLOCK_ROWS, flat.size)
+        index = np.unravel_index(np.arange(start, stop), shape)
+        cols = [[""] * (stop - start) if name not in texts else
+                [texts[name][i] for i in index[[n for n, _ in axes].index(name)].tolist()] for name in columns]
+        values = _fmt_all(flat[start:stop])
+        yield "".join(head + "," + ",".join(cells) + "\n" for cells in zip(*cols, values))
 
 
-def result_rows(document: dict[str, Any]) -> Iterator[Row]:
-    """Every numeric element of ``document`` with its coordinates."""
-    raos = document.get("raos")
-    base = [raos] if isinstance(raos, dict) else []  # the [s][h][w] axes the other sections share
-    for section, value in document.items():
-        if section in {"provenance", "warnings"}:
-            continue
-        yield from _rows(section, [], [], value, list(base))
+def iter_csv(document: dict[str, Any]) -> Iterator[str]:
+    """The long-form CSV of ``document`` (columns: section, quantity, coordinates, value), piecewise.
+
+    ``document`` may hold nested lists or numpy arrays (a stored result read back).
+    """
+    leaves = list(walk(document))
+    columns = _columns(leaves)
+    out = io.StringIO()
+    csv.writer(out, lineterminator="\n").writerow(["section", "quantity", *columns, "value"])
+    yield out.getvalue()
+    for leaf in leaves:
+        yield from _leaf_lines(leaf, columns)
 
 
 def to_csv(document: dict[str, Any]) -> str:
-    """The long-form CSV text of a result document (columns: section, quantity, coordinates, value)."""
-    rows = list(result_rows(document))
-    coord_names: list[str] = []
-    for _, _, coords, _ in rows:
-        for name in coords:
-            if name not in coord_names:
-                coord_names.append(name)
-    coord_names.sort(key=lambda n: AXES.index(n) if n in AXES else len(AXES))
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(["section", "quantity", *coord_names, "value"])
-    for section, quantity, coords, value in rows:
-        cells = [_fmt(coords[n]) if n in coords else "" for n in coord_names]
-        writer.writerow([_text(section), _text(quantity), *cells, _fmt(value)])
-    return out.getvalue()
+    """The long-form CSV text of a result document (all of :func:`iter_csv`)."""
+    return "".join(iter_csv(document))
+
+
+def result_rows(document: dict[str, Any]) -> Iterator[Row]:
+    """Every numeric element of ``document`` with its coordinates (finite scalars only)."""
+    for leaf in walk(document):
+        if not isinstance(leaf.value, (list, np.ndarray)):
+            if math.isfinite(float(leaf.value)):
+                yield leaf.section, leaf.quantity, {}, float(leaf.value)
+            continue
+        arr = as_array(leaf.value)
+        assert arr is not None
+        axes = leaf.axes or (("index", np.arange(arr.size, dtype=float)),)
+        grids = np.meshgrid(*[a for _, a in axes], indexing="ij")
+        names = [n for n, _ in axes]
+        coords = np.stack([g.reshape(-1) for g in grids], axis=1)
+        for point, v in zip(coords.tolist(), arr.reshape(-1).tolist()):
+            yield leaf.section, leaf.quantity, dict(zip(names, point)), v
 
 
 def _text(cell: str) -> str:

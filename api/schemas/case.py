@@ -656,6 +656,12 @@ def check_limits(case: CaseIn | HullRegistrationIn, settings: Settings) -> list[
         if not errors:
             over("/conditions", "cases (speeds x headings x frequencies)",
                  n_speeds * len(cond.headings_deg) * cond.n_waves, settings.max_cases_per_job)
+        analysis = getattr(case, "analysis", None)
+        if not errors and analysis is not None and analysis.kind == "frequency_domain":
+            from api.results.limits import result_size_errors  # the stored result's size, estimated
+
+            errors += result_size_errors(n_speeds, len(cond.headings_deg), cond.n_waves, analysis.options,
+                                         len(hull.stations) if hull is not None else 0, settings)
     sea_states, points = getattr(case, "sea_states", None) or [], getattr(case, "points", None) or []
     n_errors = len(errors)
     over("/sea_states", "sea states", len(sea_states), settings.max_sea_states)

@@ -111,7 +111,7 @@ def test_a_second_delivery_of_a_finished_or_running_job_does_nothing(http, setti
     assert result_rows(settings_pg, [job_id]) == {job_id: 1}
 
     # a delivery while another live worker runs the job leaves it alone
-    monkeypatch.setattr(pipeline, "run_case", slowed(pipeline.run_case))
+    monkeypatch.setattr(pipeline, "run_case_arrays", slowed(pipeline.run_case_arrays))
     busy = submit(http, box_case(delay_s=0.5))
     started = threading.Event()
     runner = threading.Thread(target=lambda: (started.set(), execute_job(busy, settings_pg)))

@@ -122,7 +122,7 @@ def test_cancelling_a_running_job_stops_it_at_the_next_checkpoint(settings, monk
             time.sleep(0.02)
         return {"never": "stored"}
 
-    monkeypatch.setattr(pipeline, "run_case", slow_case)
+    monkeypatch.setattr(pipeline, "run_case_arrays", slow_case)
     job_id = add_job(settings)
     threading.Timer(0.3, set_row, (settings, job_id), {"cancel_requested": True}).start()
     assert execute_job(job_id, settings) == "cancelled"
@@ -140,7 +140,7 @@ def test_the_time_limit_fails_the_job_with_the_clear_error(settings, monkeypatch
             time.sleep(0.02)
         return {"never": "stored"}
 
-    monkeypatch.setattr(pipeline, "run_case", one_second_case)
+    monkeypatch.setattr(pipeline, "run_case_arrays", one_second_case)
     limited = settings.model_copy(update={"job_time_limit_s": 0.2})
     job_id = add_job(settings)
     assert execute_job(job_id, limited) == "failed"
@@ -153,7 +153,7 @@ def test_an_unexpected_error_fails_the_job_once_without_retry(settings, monkeypa
     def broken(spec, progress):
         raise RuntimeError("matrix is singular")
 
-    monkeypatch.setattr(pipeline, "run_case", broken)
+    monkeypatch.setattr(pipeline, "run_case_arrays", broken)
     job_id = add_job(settings)
     assert execute_job(job_id, settings) == "failed"
     job = row(settings, job_id)
@@ -168,10 +168,9 @@ def test_an_unexpected_error_fails_the_job_once_without_retry(settings, monkeypa
 def test_a_result_over_the_size_cap_fails_the_job_saying_so_instead_of_leaving_it_running(
         settings, monkeypatch):
     """Review finding: a result the database refused escaped execute_job and left the row
-    running (retried, then "worker lost"). The cap is checked on the compact JSON length."""
-    from worker import tasks
-
-    monkeypatch.setattr(tasks, "MAX_RESULT_BYTES", 100)  # the box case's document is far larger
+    running (retried, then "worker lost"). The cap (Settings.max_result_bytes) is checked on
+    the arrays' bytes plus the JSON of the rest."""
+    settings = settings.model_copy(update={"max_result_bytes": 100})  # the box case's result is far larger
     job_id = add_job(settings)
     assert execute_job(job_id, settings) == "failed"
     job = row(settings, job_id)
