@@ -537,6 +537,20 @@ def build_hull(
             f"station {i} (x = {_fmt(s.x)} m) is dry at the draft (keel z = {_fmt(s.keel_z)} m, "
             f"waterline z = {_fmt(zw[i])} m): it carries no buoyancy"
         )
+    # A wetted station of no immersed area (y = 0 below the waterline: a stem or stern post)
+    # may end the hull, but between stations that float it would cut the hull in two: the
+    # midship coefficient and the prismatic coefficient of such a hull were NaN.
+    area = hull.section_area()
+    afloat = np.flatnonzero(area > 0)
+    for i in np.flatnonzero((area <= 0) & ~dry):
+        if afloat[0] < i < afloat[-1]:
+            s = stations[i]
+            raise HullError(
+                join_pointer(pointer, "stations", int(i), "offsets"),
+                f"station {i} (x = {_fmt(s.x)} m) has no immersed area at the draft (its half-breadth y "
+                "is 0 below the waterline) between stations that have: only stations at the ends of the "
+                "hull may have no breadth (stem, stern post)",
+            )
     return Hull(name, lpp, draft, trim, stations, tuple(warnings))
 
 
@@ -605,6 +619,8 @@ def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: str, where: 
     """
     n = len(z)
     j = int(np.flatnonzero(z <= z[0] + tol)[-1]) + 1   # skip the keel run
+    if j >= n - 1 or bool(np.all(np.diff(z[j:]) > tol)):
+        return  # no two points share a height above the keel: no horizontal run, nothing to fold
     while j < n:
         k = j
         while k + 1 < n and z[k + 1] - z[j] <= tol:

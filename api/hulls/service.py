@@ -1,8 +1,9 @@
 """Hull registration and look-up; hydrostatics are computed synchronously (milliseconds)."""
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
@@ -11,8 +12,11 @@ from api.db.models import Hull
 from api.jsonutil import jsonable, sha256_of
 from api.pagination import page, paginate
 from api.problems import Problem
-from api.schemas.case import HullRegistrationIn, check_limits
+from api.schemas.case import HullIn, HullRegistrationIn, check_limits
 from api.settings import Settings
+
+if TYPE_CHECKING:
+    from solver.hull import Hull as SolverHull
 
 
 def validate_limits(body: Any, settings: Settings) -> None:
@@ -23,25 +27,40 @@ def validate_limits(body: Any, settings: Settings) -> None:
         raise Problem(422, detail, slug="limit-exceeded", title="Case too large", errors=errors)
 
 
-def compute_hydrostatics(hull_doc: dict[str, Any], mass: dict[str, Any], rho: float, g: float,
+def check_geometry(hull: HullIn, pointer: str = "/hull") -> "SolverHull":
+    """The geometry semantics of a validated wire hull: ``solver.hull.build_hull`` itself (offsets
+    keel -> deck, no folds, stations aft -> forward, waterline below the deck, something
+    afloat; ``HullError`` with its pointer, a 422 in the API).
+
+    The stations are built straight from the model, whose numbers the schema has already
+    typed and checked finite, instead of through ``solver.hull.hull_from_dict``: its JSON walk
+    re-checks each point (2.7 of 3.6 ms for the 21 x 27 offsets of the Wigley example).
+    """
+    from solver.hull import Station, build_hull
+
+    stations = [Station(s.x, *np.asarray(s.offsets, dtype=float).reshape(-1, 2).T) for s in hull.stations]
+    return build_hull(hull.name, hull.lpp, hull.draft, hull.trim, stations, pointer=pointer)
+
+
+def compute_hydrostatics(hull: HullIn, mass: dict[str, Any], rho: float, g: float,
                          pointer: str = "/hull") -> tuple[dict[str, Any], list[str]]:
-    """Hydrostatics of a hull document (solver checks raise ``HullError`` with a pointer)."""
-    from solver.hull import HullError, hull_from_dict
+    """Hydrostatics of a wire hull after :func:`check_geometry` (``HullError`` with a pointer)."""
+    from solver.hull import HullError
     from solver.hydrostatics import hydrostatics
 
-    hull = hull_from_dict(hull_doc, pointer=pointer)
+    checked = check_geometry(hull, pointer)
     lcg = mass.get("lcg")
     try:
-        result = hydrostatics(hull, vcg=float(mass["vcg"]), rho=rho, g=g, lcg=None if lcg is None else float(lcg))
+        result = hydrostatics(checked, vcg=float(mass["vcg"]), rho=rho, g=g, lcg=None if lcg is None else float(lcg))
     except (ValueError, ArithmeticError) as exc:  # a geometry build_hull let through: a 422, never a 500
         raise HullError(pointer, f"the hydrostatics of this hull cannot be computed: {exc}") from None
-    return jsonable(result.to_dict()), list(hull.warnings)
+    return jsonable(result.to_dict()), list(checked.warnings)
 
 
 def register(session: Session, who: Principal, body: HullRegistrationIn, settings: Settings) -> Hull:
     validate_limits(body, settings)
     spec = body.model_dump(mode="json", exclude_none=True)
-    hydro, warnings = compute_hydrostatics(spec["hull"], spec["mass"], body.environment.rho, body.environment.g)
+    hydro, warnings = compute_hydrostatics(body.hull, spec["mass"], body.environment.rho, body.environment.g)
     row = Hull(owner=who.owner, name=body.hull.name, spec=spec,
                hydrostatics={**hydro, "warnings": warnings} if warnings else hydro,
                spec_hash=sha256_of(spec))

@@ -9,6 +9,7 @@ from typing import Any
 
 from sqlalchemy import select, text, update
 from sqlalchemy.orm import Session
+from sqlalchemy.orm.attributes import set_committed_value
 
 from api.auth.keys import Principal
 from api.db.models import Job, Result, new_id, utcnow
@@ -21,7 +22,6 @@ from api.jsonutil import spec_hash
 from api.pagination import page, paginate
 from api.problems import Problem, invalid
 from api.queue import enqueue
-from api.results import store as result_store
 from api.schemas.case import CaseIn
 from api.settings import Settings
 
@@ -65,19 +65,19 @@ def _serialise_identical(session: Session, owner: str, digest: str) -> None:
 def inline_spec(case: CaseIn) -> dict[str, Any]:
     """The stored spec of a case with an inline hull (pure: no session, no key).
 
-    Checks the geometry semantics and computes the hydrostatics
-    (``api.hulls.service.compute_hydrostatics``: ``HullError`` with its pointer, a 422 in the API),
-    converts ``speeds_kn`` / ``froude_numbers`` to m/s and checks the rules the solver would
-    otherwise apply only in the worker (``api.jobs.checks.check_spec``: ``SolverError``, a 422).
-    ``seakeep solve`` uses it, so the local path and ``POST /v1/jobs`` store the same spec.
+    Checks the geometry semantics (``api.hulls.service.check_geometry``: ``HullError`` with its
+    pointer, a 422 in the API), converts ``speeds_kn`` / ``froude_numbers`` to m/s and checks the
+    rules the solver would otherwise apply only in the worker (``api.jobs.checks.check_spec``:
+    ``SolverError``, a 422). ``seakeep solve`` uses it, so the local path and ``POST /v1/jobs``
+    store the same spec.
     """
     if case.hull_id is not None or case.hull is None:
         raise invalid("/hull_id", "a registered hull needs the service; give 'hull' and 'mass' inline")
     spec = case.model_dump(mode="json", exclude_none=True)
     spec.pop("force", None)
-    # geometry semantics and hydrostatics (milliseconds), as POST /v1/hulls does: a hull that
-    # floats nothing is refused here instead of failing in the worker (HullError -> 422)
-    hulls.compute_hydrostatics(spec["hull"], spec["mass"], case.environment.rho, case.environment.g)
+    # the geometry checks (build_hull, ~1.5 ms for the Wigley example) stay at submission: a bad
+    # contour or a hull that floats nothing is a 422 naming the field, not a failed job
+    hulls.check_geometry(case.hull)
     return _checked(spec, case)
 
 
@@ -173,15 +173,26 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
     return 202, body, job
 
 
+#: Job columns that change after the insert (by this request, a worker or the sweeper)
+LIVE_COLUMNS = (Job.status, Job.progress, Job.progress_message, Job.attempts, Job.worker, Job.heartbeat_at,
+                Job.enqueued_at, Job.started_at, Job.finished_at, Job.error, Job.cancel_requested)
+
+
 def _send(session: Session, job: Job, settings: Settings, key: str | None, body: dict[str, Any]) -> dict[str, Any]:
     """Hand the committed ``job`` to the broker and record that; the answer to send."""
     failure = enqueue(job.id, settings)
     if failure is None:
-        session.execute(update(Job).where(Job.id == job.id, Job.enqueued_at.is_(None)).values(enqueued_at=utcnow()))
+        change = update(Job).where(Job.id == job.id, Job.enqueued_at.is_(None)).values(enqueued_at=utcnow())
     else:
-        session.execute(update(Job).where(Job.id == job.id, Job.status == "queued").values(
-            progress_message=BROKER_DOWN_MESSAGE))
-    session.refresh(job)
+        change = update(Job).where(Job.id == job.id, Job.status == "queued").values(progress_message=BROKER_DOWN_MESSAGE)
+    # the columns a worker or the sweeper may have changed meanwhile come back with the UPDATE:
+    # no SELECT of the row (and of its spec) for the answer
+    row = session.execute(change.returning(*LIVE_COLUMNS)).one_or_none()
+    if row is None:  # the row had moved on (enqueued by the sweeper, claimed): read it
+        session.refresh(job)
+    else:
+        for column, value in zip(LIVE_COLUMNS, row):
+            set_committed_value(job, column.key, value)
     body = answer_body(job)
     if key is not None:  # replays then show what this answer shows (a crash before this replays the first body)
         idempotency.refresh_answer(session, job.owner, key, job.id, body)
@@ -231,12 +242,7 @@ def cancel(session: Session, who: Principal, job_id: str) -> tuple[int, Job]:
 
 
 def result_document(session: Session, who: Principal, job_id: str) -> dict[str, Any]:
-    """The v1 result document of a succeeded job, its arrays as numpy arrays; 409 while it is not."""
-    return result_store.read(session, result_row(session, who, job_id)).document()
-
-
-def result_row(session: Session, who: Principal, job_id: str) -> Result:
-    """The ``results`` row of a succeeded job (:mod:`api.results.store` reads it); 409 while it is not."""
+    """The v1 result document of a succeeded job; 409 while it is not."""
     job = get(session, who, job_id)
     if job.status != "succeeded":
         extra: dict[str, Any] = {"job_status": job.status}
@@ -247,7 +253,7 @@ def result_row(session: Session, who: Principal, job_id: str) -> Result:
     row = session.scalar(select(Result).where(Result.job_id == job.id))
     if row is None:
         raise Problem(409, f"job {job.id} succeeded but its result is missing", slug="result-missing")
-    return row
+    return row.document
 
 
-__all__ = ["inline_spec", "build_spec", "submit", "get", "list_page", "cancel", "result_document", "result_row", "job_out"]
+__all__ = ["inline_spec", "build_spec", "submit", "get", "list_page", "cancel", "result_document", "job_out"]
