@@ -16,6 +16,7 @@ from api.settings import Settings, get_settings
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the app for ``settings`` (default: from the environment)."""
     from seakeep import __version__
+    from api.admin import pages as admin_pages
     from api.admin.router import router as admin_router
     from api.health.metrics import make_registry
     from api.health.router import router as health_router
@@ -32,6 +33,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     openapi_docs.install(app)
     for router in (hulls_router, jobs_router, plots_router, admin_router, health_router):
         app.include_router(router)
+    admin_pages.install(app)  # the dashboard under /admin (HTML, not in the OpenAPI description)
     # The middleware added last is the outermost: request latency includes the body check and the
     # wait for a database slot; the body limit answers 413 before a request takes a slot.
     app.add_middleware(DatabaseAdmission)

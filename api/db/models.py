@@ -217,3 +217,37 @@ class IdempotencyKey(Base):
     response_status: Mapped[int | None] = mapped_column(Integer, nullable=True)
     response_body: Mapped[dict[str, Any] | None] = mapped_column(JSONType, nullable=True)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+
+
+class AdminSession(Base):
+    """A dashboard login (api.admin.web_session): the cookie's token is stored only as its sha256.
+
+    Ended by logout (row deleted), by ``expires_at``, and by its key: a revoked key's sessions
+    are refused (the look-up joins ``api_keys``), a deleted key's rows go with it.
+    """
+
+    __tablename__ = "admin_sessions"
+    __table_args__ = (Index("ix_admin_sessions_expires_at", "expires_at"),)
+
+    token_hash: Mapped[str] = mapped_column(String(64), primary_key=True)
+    key_id: Mapped[str] = mapped_column(String(36), ForeignKey("api_keys.id", ondelete="CASCADE"))
+    csrf_token: Mapped[str] = mapped_column(String(64))
+    created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+    expires_at: Mapped[datetime] = mapped_column(UTCDateTime())
+
+
+class PlotCache(Base):
+    """The rendered SVG of one plot of a succeeded job (api.plots.cache), zlib-compressed.
+
+    Keyed by job, plot name and solver version; never invalidated (a job's result does not
+    change), deleted with its job.
+    """
+
+    __tablename__ = "plot_cache"
+
+    job_id: Mapped[str] = mapped_column(String(36), ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
+    name: Mapped[str] = mapped_column(String(300), primary_key=True)
+    solver_version: Mapped[str] = mapped_column(String(40), primary_key=True)
+    svg_zlib: Mapped[bytes] = mapped_column(LargeBinary)
+    render_s: Mapped[float] = mapped_column(Float)
+    created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)

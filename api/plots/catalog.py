@@ -24,7 +24,9 @@ RAO_DOFS = ("heave", "pitch", "roll", "sway", "yaw", "surge")
 #: Name pattern -> what it draws (the OpenAPI description of the plot routes is built from it).
 FAMILIES: dict[str, str] = {
     "rao-<dof>": "RAO amplitude of heave, pitch, roll, sway, yaw or surge (those in `raos`) vs lambda/L, "
-                 "one line per speed, one panel per heading (at most 6); translations in m/m, rotations in deg/m",
+                 "one line per speed, one panel per heading (at most 6); translations in m/m, rotations in deg/m; "
+                 "a response zero by symmetry (roll, sway, yaw in head or following seas) is drawn as zero, and "
+                 "not offered at all when it is zero at every heading",
     "rao-pitch-nondimensional": "pitch amplitude per wave slope, pitch/(k zeta_a), vs lambda/L",
     "added-resistance": "sigma_aw = R_aw/(rho g zeta_a^2 B^2/L) vs lambda/L, one line per method (the "
                         "recommended one bold), one panel per speed, at the head-sea heading (180 deg if computed)",
@@ -75,7 +77,9 @@ def _frequency_domain(document: Mapping[str, Any], spec: Mapping[str, Any] | Non
     raos = document.get("raos")
     if not _has(raos, "speed", "heading_deg", "omega", "omega_e"):
         return []
-    out = [PlotRef(f"rao-{dof}", "rao", dof, f"{dof} RAO") for dof in RAO_DOFS if _has(raos.get(dof), "amplitude")]
+    # a DOF that is zero by symmetry at every computed heading (roll in head seas) has nothing to show
+    out = [PlotRef(f"rao-{dof}", "rao", dof, f"{dof} RAO") for dof in RAO_DOFS
+           if _has(raos.get(dof), "amplitude") and not series.silent_headings(document, spec, dof).all()]
     if _has(raos.get("pitch"), "amplitude"):
         out.insert(2, PlotRef("rao-pitch-nondimensional", "rao-pitch-nondimensional", None,
                               "pitch RAO per wave slope"))

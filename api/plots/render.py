@@ -31,7 +31,7 @@ __all__ = ["MAX_PANELS", "render", "render_plot", "draw_rao", "draw_rao_pitch_no
            "draw_sea_state", "to_svg"]
 
 MAX_PANELS = 6
-ROTATIONS = {"roll", "pitch", "yaw"}
+ROTATIONS = series.ROTATIONS
 CONVENTION = "β: 180° = head seas, 0° = following seas, 90° = waves travelling to port"
 # axes.titley fixed: the automatic title placement measures every tick label again (a fifth of
 # the render time); the titles sit above axes without top tick labels anyway.
@@ -69,10 +69,10 @@ def _speed_text(u: float, document: Doc, spec: Spec) -> str:
 
 
 def _grid(fig: Figure, rows: int, cols: int, *, w: float = 4.0, h: float = 2.8, top: float = 0.85,
-          gap: float = 0.85, sharex: bool = False) -> np.ndarray:
+          gap: float = 0.85, sharex: bool = False, bottom: float = 0.55) -> np.ndarray:
     """A rows x cols grid of axes with fixed margins in inches (a layout engine would lay the
     figure out twice and double the render time); the figure is sized to fit."""
-    left, right, bottom, wgap = 0.9, 0.2, 0.55, 0.9
+    left, right, wgap = 0.9, 0.2, 0.9
     width = left + cols * w + (cols - 1) * wgap + right
     height = top + rows * h + (rows - 1) * gap + bottom
     fig.set_size_inches(width, height)
@@ -93,7 +93,7 @@ def _panels(fig: Figure, n: int, max_panels: int = MAX_PANELS) -> list[Any]:
     """Up to ``max_panels`` axes on a grid of at most 3 columns. A note at the foot of the
     figure says when panels were left out."""
     shown = min(n, max_panels)
-    cols = min(shown, 3)
+    cols = 2 if shown == 4 else min(shown, 3)  # 2 x 2 for four: no hidden axes (each costs ~20 ms)
     rows = math.ceil(shown / cols)
     axes = list(_grid(fig, rows, cols).ravel())
     for ax in axes[shown:]:
@@ -116,8 +116,9 @@ def _x_axis(document: Doc, spec: Spec) -> tuple[np.ndarray, str]:
 
 
 def _per_speed_panels(fig: Figure, document: Doc, spec: Spec, values: np.ndarray, ylabel: str,
-                      title: str) -> None:
-    """``values`` [s][h][w] vs the wave axis: a line per speed, a panel per heading."""
+                      title: str, silent: np.ndarray | None = None) -> None:
+    """``values`` [s][h][w] vs the wave axis: a line per speed, a panel per heading; the headings
+    ``silent`` flags (zero up to round-off) are drawn as zero and say so."""
     raos = document["raos"]
     x, xlabel = _x_axis(document, spec)
     order = np.argsort(x)
@@ -131,6 +132,9 @@ def _per_speed_panels(fig: Figure, document: Doc, spec: Spec, values: np.ndarray
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
         ax.set_ylim(bottom=0.0)
+        if silent is not None and silent[j]:
+            ax.set_ylim(0.0, 1.0)  # not an autoscaled axis of round-off
+            ax.text(0.5, 0.55, "zero by symmetry", transform=ax.transAxes, ha="center", style="italic")
     axes[0].legend(loc="upper right")  # the same speeds in every panel: one legend
     _title(fig, f"{title}\n{CONVENTION}")
 
@@ -139,12 +143,14 @@ def _per_speed_panels(fig: Figure, document: Doc, spec: Spec, values: np.ndarray
 def draw_rao(fig: Figure, document: Doc, spec: Spec, dof: str) -> None:
     """|RAO| of ``dof`` (m/m; rotations in deg/m) vs lambda/L: a line per speed, a panel per heading."""
     amplitude = series.floats(document["raos"][dof]["amplitude"])
+    silent = series.silent_headings(document, spec, dof)
+    amplitude[:, silent, :] = 0.0  # round-off of a zero (1e-17 rad/m) drawn as the zero it is
     if dof in ROTATIONS:
         values, unit = np.degrees(amplitude), "deg/m"
     else:
         values, unit = amplitude, "m/m"
     _per_speed_panels(fig, document, spec, values, f"{dof} amplitude / ζa ({unit})",
-                      f"{dof} RAO about the CG (amplitude per unit wave amplitude)")
+                      f"{dof} RAO about the CG (amplitude per unit wave amplitude)", silent)
 
 
 def draw_rao_pitch_nondimensional(fig: Figure, document: Doc, spec: Spec, key: None = None) -> None:
@@ -203,7 +209,10 @@ def draw_sea_state(fig: Figure, document: Doc, spec: Spec, index: int) -> None:
     groups = [("translations", "significant amplitude (m)", [d for d in ("surge", "sway", "heave") if d in motions]),
               ("rotations", "significant amplitude (deg)", [d for d in ("roll", "pitch", "yaw") if d in motions])]
     groups = [g for g in groups if g[2]]
-    axes = _grid(fig, 1, len(groups), w=3.8, h=2.8)[0]
+    # the legend goes under the panels, outside every axes: inside it covered the tallest bars
+    ncol = min(len(speeds), 3)
+    legend_rows = math.ceil(len(speeds) / max(ncol, 1))
+    axes = _grid(fig, 1, len(groups), w=3.8, h=2.8, bottom=0.75 + 0.2 * legend_rows)[0]
     width = 0.8 / max(len(speeds), 1)
     for ax, (label, ylabel, dofs) in zip(axes, groups):
         for i, u in enumerate(speeds):
@@ -215,7 +224,8 @@ def draw_sea_state(fig: Figure, document: Doc, spec: Spec, index: int) -> None:
         ax.set_xticks(np.arange(len(dofs)), dofs)
         ax.set_ylabel(ylabel)
         ax.set_title(label, fontsize=9)
-        ax.legend(loc="upper right")
+    handles, labels = axes[0].get_legend_handles_labels()  # the same speeds in every panel
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, bbox_to_anchor=(0.5, 0.0), frameon=False)
     spectrum = state.get("spec") or {}
     heading = state.get("heading_deg", spectrum.get("heading_deg"))
     parts = [f"sea state '{state.get('name', index)}'"]

@@ -17,8 +17,8 @@ from api.db.models import Job
 from api.deps import JobId, ReadKey, SessionDep
 from api.jobs import service
 from api.openapi_docs import PROBLEM_RESPONSES, problem_doc, problems
+from api.plots import cache as plot_cache
 from api.plots import catalog
-from api.plots.render import render
 from api.problems import Problem
 
 router = APIRouter(prefix="/v1/jobs", tags=["plots"], responses=PROBLEM_RESPONSES)
@@ -78,8 +78,8 @@ def get_plot(
         available = [r.name for r in refs]
         raise Problem(404, f"job {job.id} has no plot {name!r}; available: {', '.join(available) or 'none'}",
                       slug="plot-not-found", title="Plot not found", available=available)
-    # A succeeded job's result never changes, so the browser may keep the figure.
-    return Response(render(ref, document, job.spec), media_type="image/svg+xml",
+    # A succeeded job's result never changes: drawn once (api.plots.cache), and the browser may keep it.
+    return Response(plot_cache.svg(session, job, ref, document), media_type="image/svg+xml",
                     headers={"Cache-Control": "private, max-age=3600"})
 
 

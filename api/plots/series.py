@@ -13,12 +13,18 @@ import numpy as np
 
 from solver.points import Point, point_responses, points_from_dicts
 
-__all__ = ["DOFS", "G_DEFAULT", "floats", "gravity", "lpp", "wavelength_ratio", "wave_number",
+__all__ = ["DOFS", "ROTATIONS", "G_DEFAULT", "NOISE_FRACTION", "floats", "silent_headings", "gravity", "lpp", "wavelength_ratio", "wave_number",
            "complex_rao", "motions", "lcg_vcg", "points", "relative_motion", "head_sea_index"]
 
 #: DOF order of the motion vector (1 surge ... 6 yaw, DESIGN.md section 2).
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+ROTATIONS = frozenset({"roll", "pitch", "yaw"})
 G_DEFAULT = 9.80665
+#: An RAO below this fraction of its scale (1 m/m for a translation; for a rotation the steepest
+#: wave slope of the case, k_max in rad/m) is round-off of a zero: sway, roll and yaw in head or
+#: following seas vanish by port-starboard symmetry but come out of the solver as ~1e-17 rad/m.
+#: Real responses are many orders above it (roll of the container ship at 150 deg ~1e-2 rad/m).
+NOISE_FRACTION = 1e-8
 
 
 def floats(value: Any) -> np.ndarray:
@@ -105,6 +111,17 @@ def relative_motion(document: Mapping[str, Any], spec: Mapping[str, Any] | None,
     responses = point_responses(motions(raos), omega_e, wave_number(document, spec), heading, point,
                                 lcg=cg[0], vcg=cg[1], g=g)
     return responses["relative_motion"]
+
+
+def silent_headings(document: Mapping[str, Any], spec: Mapping[str, Any] | None, dof: str) -> np.ndarray:
+    """Per heading, whether the |RAO| of ``dof`` is zero up to round-off at every speed and
+    frequency (below :data:`NOISE_FRACTION` of its scale). Such a panel is drawn as zero, and a
+    plot with nothing else is not offered (api.plots.catalog)."""
+    amplitude = np.abs(floats(document["raos"][dof]["amplitude"]))
+    scale = float(np.nanmax(wave_number(document, spec))) if dof in ROTATIONS else 1.0
+    with np.errstate(invalid="ignore"):
+        peak = np.nanmax(np.where(np.isfinite(amplitude), amplitude, 0.0), axis=(0, 2))
+    return peak < NOISE_FRACTION * scale
 
 
 def head_sea_index(headings_deg: np.ndarray) -> int:

@@ -12,7 +12,8 @@ from api.db.session import make_engine
 
 pytestmark = pytest.mark.integration
 
-TABLES = {"api_keys", "hulls", "jobs", "results", "result_arrays", "idempotency_keys"}
+TABLES = {"api_keys", "hulls", "jobs", "results", "result_arrays", "idempotency_keys", "admin_sessions",
+          "plot_cache"}
 
 
 def _tables_and_diff(url: str) -> tuple[set[str], list]:

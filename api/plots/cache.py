@@ -1,0 +1,78 @@
+"""Rendered plots kept per job (table ``plot_cache``): each plot is drawn once, then served.
+
+A succeeded job's result never changes, so a plot is keyed by job id, plot name and the
+running seakeep version (a release that draws differently renders again) and never
+invalidated; rows go with their job (ON DELETE CASCADE). SVGs are stored zlib-compressed (a
+60 kB RAO plot is ~10 kB). Concurrent requests for one plot in this process render it once
+(a lock per key); two API processes may both render it, and the second insert is a no-op.
+"""
+from __future__ import annotations
+
+import threading
+import time
+import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any, Mapping
+
+from sqlalchemy.dialects import postgresql, sqlite
+from sqlalchemy.orm import Session
+
+from api.db.models import Job, PlotCache, utcnow
+from api.plots.catalog import PlotRef
+from api.plots.render import render
+
+__all__ = ["svg", "version"]
+
+_locks: dict[tuple[str, str], threading.Lock] = {}
+_locks_guard = threading.Lock()
+
+
+def version() -> str:
+    """The seakeep (solver and renderer) version the cache is keyed by."""
+    from seakeep import __version__
+
+    return __version__
+
+
+@contextmanager
+def _rendering(job_id: str, name: str) -> Iterator[None]:
+    """One render at a time per (job, plot) in this process; the lock is dropped afterwards."""
+    key = (job_id, name)
+    with _locks_guard:
+        lock = _locks.setdefault(key, threading.Lock())
+    with lock:
+        yield
+    with _locks_guard:
+        if _locks.get(key) is lock and not lock.locked():
+            del _locks[key]
+
+
+def _cached(session: Session, job_id: str, name: str) -> bytes | None:
+    row = session.get(PlotCache, (job_id, name, version()))
+    return None if row is None else zlib.decompress(row.svg_zlib)
+
+
+def _store(session: Session, job_id: str, name: str, data: bytes, seconds: float) -> None:
+    values: dict[str, Any] = {"job_id": job_id, "name": name, "solver_version": version(),
+                              "svg_zlib": zlib.compress(data, 6), "render_s": seconds, "created_at": utcnow()}
+    dialect = session.get_bind().dialect.name
+    insert = postgresql.insert if dialect == "postgresql" else sqlite.insert
+    session.execute(insert(PlotCache).values(**values).on_conflict_do_nothing())
+    session.commit()  # visible to the next request at once, before this one's answer is sent
+
+
+def svg(session: Session, job: Job, ref: PlotRef, document: Mapping[str, Any]) -> bytes:
+    """The SVG of plot ``ref`` of the succeeded ``job`` (result ``document``): from the cache,
+    else rendered (:func:`api.plots.render.render`) and stored."""
+    data = _cached(session, job.id, ref.name)
+    if data is not None:
+        return data
+    with _rendering(job.id, ref.name):
+        session.expire_all()  # another thread may have stored it while this one waited
+        data = _cached(session, job.id, ref.name)
+        if data is None:
+            start = time.perf_counter()
+            data = render(ref, document, job.spec)
+            _store(session, job.id, ref.name, data, time.perf_counter() - start)
+    return data
