@@ -1,4 +1,5 @@
-"""API time of one ``POST /v1/jobs`` (and one ``GET /v1/jobs/{id}``), in process, one at a time.
+"""API time of one ``POST /v1/jobs`` (and one ``GET /v1/jobs/{id}``), in process, one at a time:
+wall time and this process's CPU time (the figure that does not grow with other load on the machine).
 
 The app (``api.app.create_app``) runs in this process behind httpx's ASGI transport on a fresh
 PostgreSQL database (``seakeep_bench_<random>``, dropped at the end) and its own Redis queue
@@ -37,31 +38,34 @@ from load import admin_connection, tiny_wigley  # noqa: E402
 
 
 async def measure(app: object, key: str, bodies: list[dict], case: object,
-                  profiler: cProfile.Profile | None) -> tuple[list[float], list[float]]:
-    """Seconds of each POST (then of a GET of each job), one request at a time."""
+                  profiler: cProfile.Profile | None) -> dict[str, tuple[list[float], list[float]]]:
+    """Wall and CPU seconds (this process: the app and the in-process client) of each POST,
+    then of a GET of each job, one request at a time."""
     transport = httpx.ASGITransport(app=app)  # type: ignore[arg-type]
     async with httpx.AsyncClient(transport=transport, base_url="http://bench",
                                  headers={"Authorization": f"Bearer {key}"}) as client:
         for i in range(10):  # warm-up: imports, connection pool, the broker connection
             (await client.post("/v1/jobs", json=case(-1 - i))).raise_for_status()  # type: ignore[operator]
-        post_s, get_s, ids = [], [], []
+        post_s, get_s, ids, post_cpu, get_cpu = [], [], [], [], []
         for body in bodies:
             content = json.dumps(body).encode()  # encoded outside the timing: the client's work
             headers = {"Content-Type": "application/json"}
             if profiler:
                 profiler.enable()
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             response = await client.post("/v1/jobs", content=content, headers=headers)
             post_s.append(time.perf_counter() - start)
+            post_cpu.append(time.process_time() - cpu)
             if profiler:
                 profiler.disable()
             assert response.status_code == 202, response.text
             ids.append(response.json()["id"])
         for job_id in ids:
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             (await client.get(f"/v1/jobs/{job_id}")).raise_for_status()
             get_s.append(time.perf_counter() - start)
-    return post_s, get_s
+            get_cpu.append(time.process_time() - cpu)
+    return {"POST /v1/jobs": (post_s, post_cpu), "GET /v1/jobs/{id}": (get_s, get_cpu)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -105,13 +109,15 @@ def main(argv: list[str] | None = None) -> int:
                 return func(*fargs)
 
             anyio.to_thread.run_sync = inline  # starlette and fastapi look it up at each call
-        post_s, get_s = asyncio.run(measure(create_app(settings), key, bodies, case, profiler))
+        timings = asyncio.run(measure(create_app(settings), key, bodies, case, profiler))
         print(f"# {args.n} POSTs of {'the tiny Wigley case' if base_case is None else args.case} "
               f"({len(json.dumps(bodies[0]))} bytes), in process, PostgreSQL + Redis on loopback")
-        for label, values in (("POST /v1/jobs", post_s), ("GET /v1/jobs/{id}", get_s)):
-            q = statistics.quantiles(values, n=100, method="inclusive")
-            print(f"{label:<18} median {1000 * statistics.median(values):6.2f} ms   p90 {1000 * q[89]:6.2f} ms   "
-                  f"p99 {1000 * q[98]:6.2f} ms")
+        print("# wall: the whole call (includes the database's and Redis's time, and any other load on the "
+              "machine); cpu: this process's CPU time (the app and httpx's in-process client)")
+        for label, (wall, cpu) in timings.items():
+            q = statistics.quantiles(wall, n=100, method="inclusive")
+            print(f"{label:<18} wall median {1000 * statistics.median(wall):6.2f} ms  p90 {1000 * q[89]:6.2f} ms  "
+                  f"p99 {1000 * q[98]:6.2f} ms   cpu median {1000 * statistics.median(cpu):6.2f} ms")
         if profiler:
             stats = pstats.Stats(profiler).strip_dirs().sort_stats("cumulative")
             stats.print_stats(45)
