@@ -22,6 +22,7 @@ from api.jsonutil import spec_hash
 from api.pagination import page, paginate
 from api.problems import Problem, invalid
 from api.queue import enqueue
+from api.results import store as result_store
 from api.schemas.case import CaseIn
 from api.settings import Settings
 
@@ -242,7 +243,12 @@ def cancel(session: Session, who: Principal, job_id: str) -> tuple[int, Job]:
 
 
 def result_document(session: Session, who: Principal, job_id: str) -> dict[str, Any]:
-    """The v1 result document of a succeeded job; 409 while it is not."""
+    """The v1 result document of a succeeded job, its arrays as numpy arrays; 409 while it is not."""
+    return result_store.read(session, result_row(session, who, job_id)).document()
+
+
+def result_row(session: Session, who: Principal, job_id: str) -> Result:
+    """The ``results`` row of a succeeded job (:mod:`api.results.store` reads it); 409 while it is not."""
     job = get(session, who, job_id)
     if job.status != "succeeded":
         extra: dict[str, Any] = {"job_status": job.status}
@@ -253,7 +259,7 @@ def result_document(session: Session, who: Principal, job_id: str) -> dict[str, 
     row = session.scalar(select(Result).where(Result.job_id == job.id))
     if row is None:
         raise Problem(409, f"job {job.id} succeeded but its result is missing", slug="result-missing")
-    return row.document
+    return row
 
 
-__all__ = ["inline_spec", "build_spec", "submit", "get", "list_page", "cancel", "result_document", "job_out"]
+__all__ = ["inline_spec", "build_spec", "submit", "get", "list_page", "cancel", "result_document", "result_row", "job_out"]
