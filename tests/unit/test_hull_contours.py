@@ -109,3 +109,16 @@ def test_tolerance_scales_with_the_hull():
     assert length_tolerance(300.0, big) == pytest.approx(3e-7)
     assert length_tolerance(1.0, big) == pytest.approx(3e-8)      # depth larger than Lpp
     assert length_tolerance(float("nan"), [Station(0.0, [0, 1], [0.0, float("nan")])]) == 0.0
+
+
+def test_station_without_immersed_area_between_floating_stations_is_refused():
+    # found by tests/unit/test_property_contours.py: C_M and C_P were NaN
+    doc = _box_doc([[0.0, 0.0], [1.0, 0.0]])
+    doc["stations"][1]["offsets"] = [[0.0, 0.0], [0.0, 0.0], [0.0, 2.0]]
+    with pytest.raises(HullError) as info:
+        hull_from_dict(doc)
+    assert info.value.pointer == "/hull/stations/1/offsets"
+    assert "no immersed area at the draft" in str(info.value)
+    doc["stations"][0]["offsets"] = [[0.0, 0.0], [0.0, 2.0], [0.0, 3.0]]     # a stem at an end is fine
+    doc["stations"][1]["offsets"] = doc["stations"][2]["offsets"]
+    assert hull_from_dict(doc).warnings == ()
