@@ -71,6 +71,14 @@ def case_summary(spec: Mapping[str, Any]) -> list[tuple[str, str]]:
     return rows
 
 
+def _floats(values: Any) -> list[float]:
+    """Numbers of a document's list or numpy array (the stored results are read as arrays); None
+    gives an empty list, a null item NaN."""
+    if values is None:
+        return []
+    return [float(v) for v in np.asarray(values, dtype=float).ravel()]
+
+
 def _argmax(values: np.ndarray) -> tuple[int, ...] | None:
     finite = np.where(np.isfinite(values), values, -np.inf)
     if finite.size == 0 or not np.isfinite(finite.max()):
@@ -81,9 +89,9 @@ def _argmax(values: np.ndarray) -> tuple[int, ...] | None:
 def peak_raos(document: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Per DOF: the largest |RAO| and where (speed m/s, heading deg, omega rad/s)."""
     raos = document.get("raos") or {}
-    if not raos.get("omega"):
+    if raos.get("omega") is None:
         return []
-    speeds, headings, omegas = raos["speed"], raos["heading_deg"], raos["omega"]
+    speeds, headings, omegas = _floats(raos["speed"]), _floats(raos["heading_deg"]), _floats(raos["omega"])
     out = []
     for dof in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
         entry = raos.get(dof)
@@ -115,7 +123,8 @@ def resistance_peak(document: Mapping[str, Any]) -> dict[str, Any] | None:
     raw = entry.get("raw_per_zeta2")
     return {"method": method, "sigma_aw": float(sigma[at]),
             "raw_per_zeta2": None if raw is None else float(np.array(raw, dtype=float)[at]),
-            "speed": raos["speed"][at[0]], "heading_deg": raos["heading_deg"][at[1]], "omega": raos["omega"][at[2]]}
+            "speed": _floats(raos["speed"])[at[0]], "heading_deg": _floats(raos["heading_deg"])[at[1]],
+            "omega": _floats(raos["omega"])[at[2]]}
 
 
 def sea_state_rows(document: Mapping[str, Any]) -> list[dict[str, Any]]:
@@ -126,16 +135,16 @@ def sea_state_rows(document: Mapping[str, Any]) -> list[dict[str, Any]]:
     for state in document.get("sea_states") or []:
         spec = state.get("spec") or {}
         motions = state.get("motions") or {}
-        mean = (state.get("mean_added_resistance") or {}).get(recommended) or []
+        mean = _floats((state.get("mean_added_resistance") or {}).get(recommended))
 
         def significant(dof: str, i: int) -> float | None:
-            values = (motions.get(dof) or {}).get("significant")
-            if values is None or values[i] is None:
+            values = _floats((motions.get(dof) or {}).get("significant"))
+            if i >= len(values) or not math.isfinite(values[i]):
                 return None
-            return math.degrees(values[i]) if dof in ROTATIONS else float(values[i])
+            return math.degrees(values[i]) if dof in ROTATIONS else values[i]
 
-        for i, u in enumerate(state.get("speed") or []):
+        for i, u in enumerate(_floats(state.get("speed"))):
             rows.append({"name": state.get("name", ""), "hs": spec.get("hs"), "tp": spec.get("tp"),
                          "speed": u, "heave": significant("heave", i), "pitch": significant("pitch", i),
-                         "roll": significant("roll", i), "mean_added_resistance": mean[i] if i < len(mean) else None})
+                         "roll": significant("roll", i), "mean_added_resistance": mean[i] if i < len(mean) and math.isfinite(mean[i]) else None})
     return rows

@@ -3,7 +3,9 @@
 // <script>alert(1)</script> is shown as text.
 "use strict";
 
-const POLL_MS = Number(document.body.dataset.pollMs || 2000);
+// ?poll=<ms> on a page's URL polls faster or slower (200 ms .. 60 s; tests watch a job closely)
+const POLL_MS = Math.min(60000, Math.max(200,
+  Number(new URLSearchParams(location.search).get("poll")) || Number(document.body.dataset.pollMs) || 2000));
 
 function el(tag, text, cls) {
   const node = document.createElement(tag);
