@@ -26,6 +26,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy.integrate import simpson
 
+from .errors import HullError
 from .hull import Hull
 
 __all__ = ["Hydrostatics", "hydrostatics", "integrate_along_x", "wetted_surface"]
@@ -196,7 +197,8 @@ def hydrostatics(
     vol, mx_a, mz_a, awp, mx_b, mxx_b, i_t = integrate_along_x(curves, x)
     warnings: list[str] = []
     if vol <= 0 or awp <= 0:
-        raise ValueError(f"hull {hull.name!r} has no immersed volume at draft {hull.draft} m")
+        raise HullError("/hull", f"hull {hull.name!r} has no immersed volume (or no waterplane) at draft "
+                        f"{hull.draft} m: check the offsets below the waterline and the draft")
     lcb = mx_a / vol
     kb = mz_a / vol
     lcf = mx_b / awp

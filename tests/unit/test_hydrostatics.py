@@ -104,3 +104,18 @@ def test_hydrostatics_are_vectorised_over_stations():
     hull = box_barge(L, B, T, D)
     areas = hull.section_area(np.full(hull.n_stations, 8.0))
     np.testing.assert_allclose(areas, B * 8.0, rtol=1e-12)
+
+
+def test_no_immersed_volume_is_a_hull_error_pointing_at_the_hull(monkeypatch):
+    # found by the latency work: submission no longer computes the hydrostatics, so a hull that
+    # build_hull accepts but whose integrals vanish must fail in the worker as a user error at
+    # /hull (a 422-style job error), not as "internal error (ValueError)"
+    from solver.errors import HullError
+
+    hull = box_barge(L, B, T, D)
+    integrals = hull.section_integrals()
+    monkeypatch.setattr(type(hull), "section_integrals",
+                        lambda self: {k: np.zeros_like(v) for k, v in integrals.items()})
+    with pytest.raises(HullError) as info:
+        hydrostatics(hull, vcg=1.0)
+    assert info.value.pointer == "/hull" and "no immersed volume" in str(info.value)
