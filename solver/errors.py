@@ -74,3 +74,18 @@ def escape_pointer_token(token: str | int) -> str:
 def join_pointer(base: str, *tokens: str | int) -> str:
     """Append reference tokens to a JSON pointer: ``join_pointer("/hull", "stations", 3)``."""
     return base + "".join("/" + escape_pointer_token(t) for t in tokens)
+
+
+def require_finite(stage: str, values: Mapping[str, object], pointer: str = "/hull") -> None:
+    """Raise :class:`NonFiniteError` at ``pointer`` if an array of ``values`` holds NaN or infinity.
+
+    For stages whose numbers come from the whole hull (the strip theory's motions, the roll
+    damping of its midship section); stages that know the station name it themselves
+    (:func:`solver.sections.compute_sections`, the draft tables).
+    """
+    bad = first_non_finite(values)
+    if bad is not None:
+        name, index = bad
+        raise NonFiniteError(pointer, f"{stage} gave a non-finite {name} (NaN or infinity, at index "
+                             f"{list(index)}) for this hull: its stations lie outside what the method can "
+                             "represent (e.g. a pinched or nearly flat section); check the offsets")

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from seakeep import __version__
-from solver.errors import SolverError
+from solver.errors import SolverError, require_finite
 from solver.hull import Hull, hull_from_dict
 from solver.hydrostatics import hydrostatics
 from solver.mass import MassProperties
@@ -162,6 +162,8 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
         del strip  # the next block's intermediates replace this one's
     strip, resistance = merge_strips(strips, keep_sections), merge_resistances(resistances)
     del strips, resistances
+    require_finite("strip theory (STF 1970, roll damping included)", {
+        "roll damping": strip.roll_damping_b44, "motions": strip.motions})
     result["warnings"] += strip.warnings
     result["raos"] = raos_document(strip, hull.lpp, g)
     methods["sections"] = options.get("section_method", "frank")

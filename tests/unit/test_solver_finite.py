@@ -118,3 +118,23 @@ def test_first_non_finite_finds_the_index_and_skips_non_float_arrays():
     assert first_non_finite({"ok": np.ones(3), "labels": np.array(["a"]), "none": None}) is None
     assert first_non_finite({"a": np.ones((2, 3)), "b": np.array([[1.0, 2.0], [3.0, np.inf]])}) == ("b", (1, 1))
     assert first_non_finite({"c": np.array([1 + 1j, complex(1, np.nan)])}) == ("c", (1,))
+
+
+def test_a_pinched_hull_fails_as_an_invalid_case_naming_the_stage_not_as_an_internal_error():
+    # found by tests/unit/test_property_contours.py: a midship station 1e-6 m wide (and a keel
+    # listed outboard first) made Ikeda's roll damping overflow; the result could not be stored
+    from worker.runner import run_spec
+
+    box = [[0.0, 0.0], [0.01, 0.0], [0.01, 0.03]]
+    pinched = [[0.0013, 0.0], [0.0, 0.0], [1e-6, 0.0], [1e-6, 0.03]]
+    stations = [{"x": x, "offsets": pinched if x == 0.5 else box} for x in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    stations[-1]["offsets"] = [[0.0, 0.0], [0.01, 0.029999999999999995], [0.01, 0.03]]   # a vee stern
+    spec = {"hull": {"name": "pinched", "lpp": 1.0, "draft": 0.03, "stations": stations}, "mass": {"vcg": 0.015},
+            "conditions": {"speeds": [0.0], "headings_deg": [180], "wavelength_ratios": [0.5, 1.0, 2.0]},
+            "analysis": {"kind": "frequency_domain", "options": {}}}
+    with np.errstate(all="ignore"):
+        outcome = run_spec(spec)
+    assert outcome.status == "failed"
+    assert outcome.error["type"].endswith("invalid-case"), outcome.error
+    assert outcome.error["pointer"] == "/hull"
+    assert outcome.error["detail"].startswith("strip theory (STF 1970, roll damping included) gave a non-finite")
