@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .blocking import BLOCK_BYTES, blocks
 from .filon import phase_weights
 from .strip_coefficients import BASE_MODE, LEVER_ALPHA, LEVER_BETA, mode_factors
 
@@ -136,13 +137,24 @@ def diffraction_weights(p: Panels, inc: IncidentTerms) -> tuple[np.ndarray, np.n
 
 
 def potential_sums(
-    psi: np.ndarray, even: np.ndarray, odd: np.ndarray, j: np.ndarray, t: np.ndarray, h_map: np.ndarray | None = None
+    psi: np.ndarray,
+    even: np.ndarray,
+    odd: np.ndarray,
+    j: np.ndarray,
+    t: np.ndarray,
+    h_map: np.ndarray | None = None,
+    *,
+    budget: float = BLOCK_BYTES,
 ) -> np.ndarray:
     """sum_p psi_j(|w_e|) w_j over the port half, w = (-i odd, even, -i odd) for (sway, heave, roll).
 
     psi is interpolated linearly between the 2D grid frequencies; the sums are linear in psi, so
     they are contracted at every grid frequency first (one BLAS product per section, independent
-    of speed) and interpolated to the cases' |w_e| after.
+    of speed) and interpolated to the cases' |w_e| after. The contraction at the grid
+    frequencies, (n_sec, 6, n_g, n_u n_w) reals, is many times the cases' output (600 MB for 25
+    sections, 75 grid frequencies, 37 x 140 headings x frequencies): it is formed for a block of
+    weight headings at a time, at most ``budget`` bytes, and interpolated to the cases of those
+    headings before the next block (the same products per element whatever the blocks).
 
     Parameters
     ----------
@@ -154,6 +166,8 @@ def potential_sums(
         Left grid index and linear weight of each case's |w_e|.
     h_map : ndarray int (n_h,), optional
         Which of the n_u weight headings each case heading uses (default: the same, n_u = n_h).
+    budget : float
+        Bytes of the grid-frequency contraction of one block of weight headings.
 
     Returns
     -------
@@ -165,26 +179,29 @@ def potential_sums(
     n_s, n_h, _ = j.shape
     h_map = np.arange(n_h) if h_map is None else np.asarray(h_map)
     # real x real products (the fastest BLAS path): heave re/im with the even weights,
-    # sway re/im and roll re/im with the odd ones; each (n_sec, c, n_g, n_u * n_w)
+    # sway re/im and roll re/im with the odd ones
     a_even = np.stack([psi[1].real, psi[1].imag], axis=1).reshape(n_sec, 2 * n_g, n_p)
     a_odd = np.stack([psi[0].real, psi[0].imag, psi[2].real, psi[2].imag], axis=1).reshape(n_sec, 4 * n_g, n_p)
-    p_even = np.einsum("sgp,sqp->sgq", a_even, even.reshape(n_sec, n_u * n_w, n_p), optimize=True)
-    p_odd = np.einsum("sgp,sqp->sgq", a_odd, odd.reshape(n_sec, n_u * n_w, n_p), optimize=True)
-    p_even, p_odd = p_even.reshape(n_sec, 2, n_g, -1), p_odd.reshape(n_sec, 4, n_g, -1)
-    n_q = n_u * n_w
-    lo = j * n_q + (h_map[:, None] * n_w + np.arange(n_w)[None, :])[None]  # flat (grid, column) index
-    hi = lo + n_q
+    out = np.empty((3, n_sec, n_s, n_h, n_w), complex)
+    for block in blocks(n_u, n_sec * 6 * n_g * n_w * 8.0, budget):
+        n_q = (block.stop - block.start) * n_w
+        p_even = np.einsum("sgp,sqp->sgq", a_even, even[:, block].reshape(n_sec, n_q, n_p), optimize=True)
+        p_odd = np.einsum("sgp,sqp->sgq", a_odd, odd[:, block].reshape(n_sec, n_q, n_p), optimize=True)
+        hs = np.flatnonzero((h_map >= block.start) & (h_map < block.stop))  # the case headings of this block
+        jb, tb = j[:, hs], t[:, hs]
+        lo = jb * n_q + ((h_map[hs] - block.start)[:, None] * n_w + np.arange(n_w)[None, :])[None]  # (grid, column)
+        hi = lo + n_q
 
-    def at_cases(p: np.ndarray) -> np.ndarray:  # (n_sec, c, n_s, n_h, n_w), linear in the grid index
-        flat = p.reshape(n_sec * p.shape[1], n_g * n_q)
-        out = flat[:, lo] * (1.0 - t) + flat[:, hi] * t
-        return out.reshape((n_sec, p.shape[1]) + j.shape)
+        def at_cases(p: np.ndarray, c: int) -> np.ndarray:  # (n_sec, c, n_s, n_hs, n_w), linear in the grid index
+            flat = p.reshape(n_sec * c, n_g * n_q)
+            return (flat[:, lo] * (1.0 - tb) + flat[:, hi] * tb).reshape((n_sec, c) + jb.shape)
 
-    ve, vo = at_cases(p_even), at_cases(p_odd)
-    heave = ve[:, 0] + 1j * ve[:, 1]
-    sway = vo[:, 1] - 1j * vo[:, 0]  # -i (re + i im)
-    roll = vo[:, 3] - 1j * vo[:, 2]
-    return np.stack([sway, heave, roll])
+        ve, vo = at_cases(p_even, 2), at_cases(p_odd, 4)
+        del p_even, p_odd
+        out[1][:, :, hs] = ve[:, 0] + 1j * ve[:, 1]  # heave
+        out[0][:, :, hs] = vo[:, 1] - 1j * vo[:, 0]  # sway: -i (re + i im)
+        out[2][:, :, hs] = vo[:, 3] - 1j * vo[:, 2]  # roll
+    return out
 
 
 def diffraction_sectional(sums: np.ndarray, omega: np.ndarray) -> np.ndarray:
