@@ -251,3 +251,60 @@ class PlotCache(Base):
     svg_zlib: Mapped[bytes] = mapped_column(LargeBinary)
     render_s: Mapped[float] = mapped_column(Float)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+
+
+#: States of a lookup-table chunk (``done`` once its arrays are stored).
+CHUNK_STATUSES = ("queued", "running", "done", "failed", "cancelled")
+
+
+class LookupChunk(Base):
+    """One chunk (a block of speeds) of a ``lookup_table`` job (worker.lookup_chunks).
+
+    The columns of a job's lifecycle: ``attempts`` is the chunk run's fencing token, the
+    heartbeat tells the sweeper it is alive (worker.lookup_sweep). Its arrays are
+    ``result_arrays`` rows of the job with ``chunk`` = this index, ``start`` = ``speed_start``.
+    """
+
+    __tablename__ = "lookup_chunks"
+    __table_args__ = (
+        CheckConstraint("status IN ('queued', 'running', 'done', 'failed', 'cancelled')", name="status"),
+        Index("ix_lookup_chunks_status", "status"),
+    )
+
+    job_id: Mapped[str] = mapped_column(String(36), ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
+    chunk: Mapped[int] = mapped_column(Integer, primary_key=True)
+    speed_start: Mapped[int] = mapped_column(Integer)
+    speed_stop: Mapped[int] = mapped_column(Integer)
+    status: Mapped[str] = mapped_column(String(20), default="queued")
+    attempts: Mapped[int] = mapped_column(Integer, default=0)
+    worker: Mapped[str | None] = mapped_column(String(200), nullable=True)
+    heartbeat_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    enqueued_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    started_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    finished_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    elapsed_s: Mapped[float | None] = mapped_column(Float, nullable=True)
+    error: Mapped[dict[str, Any] | None] = mapped_column(JSONType, nullable=True)
+
+
+class LookupTable(Base):
+    """An assembled added-resistance lookup table (api.lookups): grid, conventions, provenance.
+
+    The arrays are the ``result_arrays`` of ``job_id``; ``version`` counts the owner's tables of
+    the same hull (``hull_hash``: sha256 of the hull and mass), 1 for the first.
+    """
+
+    __tablename__ = "lookup_tables"
+    __table_args__ = (Index("ix_lookup_tables_owner_created_at", "owner", "created_at"),)
+
+    id: Mapped[str] = mapped_column(String(36), primary_key=True, default=new_id)
+    job_id: Mapped[str] = mapped_column(String(36), ForeignKey("jobs.id", ondelete="CASCADE"), unique=True)
+    owner: Mapped[str] = mapped_column(String(200))
+    hull_id: Mapped[str | None] = mapped_column(String(36), nullable=True)
+    hull_name: Mapped[str] = mapped_column(String(200), default="")
+    hull_hash: Mapped[str] = mapped_column(String(64))
+    spec_hash: Mapped[str] = mapped_column(String(64))
+    solver_version: Mapped[str] = mapped_column(String(40))
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    method: Mapped[str] = mapped_column(String(40))
+    description: Mapped[dict[str, Any]] = mapped_column(JSONType)
+    created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)

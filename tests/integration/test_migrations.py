@@ -13,7 +13,7 @@ from api.db.session import make_engine
 pytestmark = pytest.mark.integration
 
 TABLES = {"api_keys", "hulls", "jobs", "results", "result_arrays", "idempotency_keys", "admin_sessions",
-          "plot_cache"}
+          "plot_cache", "lookup_chunks", "lookup_tables"}
 
 
 def _tables_and_diff(url: str) -> tuple[set[str], list]:
