@@ -187,7 +187,9 @@ def main(argv: list[str]) -> int:
     from worker import pipeline
     from worker.cli import worker_main
 
+    # both entry points: the task runs run_case_arrays, seakeep solve and older paths run_case
     pipeline.run_case = poisoned(slowed(pipeline.run_case))
+    pipeline.run_case_arrays = poisoned(slowed(pipeline.run_case_arrays))
     return worker_main(argv[1:])
 
 

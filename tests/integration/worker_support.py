@@ -166,7 +166,9 @@ def main(argv: list[str]) -> int:
     from worker import pipeline
     from worker.cli import worker_main
 
+    # both entry points: the task runs run_case_arrays, seakeep solve and older paths run_case
     pipeline.run_case = slowed(pipeline.run_case)
+    pipeline.run_case_arrays = slowed(pipeline.run_case_arrays)
     return worker_main(argv[1:])
 
 
