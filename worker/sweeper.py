@@ -63,6 +63,7 @@ from api.settings import Settings
 from worker import broker_reset
 from worker.celery_app import RUN_JOB_TASK
 from worker.lifecycle import lost_error
+from worker.lookup_sweep import fanned_out, sweep_chunks
 from worker.runner import time_limit_error
 
 log = logging.getLogger(__name__)
@@ -136,7 +137,8 @@ def sweep(settings: Settings, send: Any | None = None, *, stale_rule: bool = Tru
     with session_scope(settings) as session:
         lost = [] if not stale_rule else session.execute(
             select(Job).where(Job.status == "running",
-                              or_(Job.heartbeat_at < stale_before, Job.heartbeat_at.is_(None)))
+                              or_(Job.heartbeat_at < stale_before, Job.heartbeat_at.is_(None)),
+                              ~fanned_out())  # a lookup table's chunks have rules of their own
             .limit(BATCH).with_for_update(skip_locked=True)
         ).scalars().all()
         for job in lost:
@@ -161,7 +163,7 @@ def sweep(settings: Settings, send: Any | None = None, *, stale_rule: bool = Tru
 
         hung = session.execute(
             select(Job).where(Job.status == "running", Job.started_at < hung_before,
-                              Job.heartbeat_at >= stale_before)
+                              Job.heartbeat_at >= stale_before, ~fanned_out())
             .limit(BATCH).with_for_update(skip_locked=True)
         ).scalars().all()
         for job in hung:
@@ -212,6 +214,9 @@ def sweep(settings: Settings, send: Any | None = None, *, stale_rule: bool = Tru
         except Exception:  # noqa: BLE001 - the next pass re-sends (enqueued_at is old again)
             unsent += 1
             log.warning("job %s: could not be sent to the broker", job_id, exc_info=True)
+    chunk_counts = sweep_chunks(settings, now, broker_was_reset=reset is not None, stale_rule=stale_rule)
+    if any(chunk_counts.values()):
+        log.info("sweep: lookup chunks %s", chunk_counts)
     if reset is not None and not unsent:
         reset.done()  # else the lock expires and a later pass re-sends them all again
     expired = delete_expired_idempotency_keys(settings, now)

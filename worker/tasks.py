@@ -39,7 +39,7 @@ from celery.worker.request import Request
 from api.db.session import is_unavailable
 from api.results.limits import ResultTooLarge, check_result_size
 from api.settings import Settings, get_settings
-from worker import lifecycle
+from worker import lifecycle, lookup_chunks  # noqa: F401 - lookup_chunks registers seakeep.run_lookup_chunk
 from worker.celery_app import RUN_JOB_TASK
 from worker.runner import Outcome, internal_error, run_spec, time_limit_error
 
@@ -141,7 +141,9 @@ def execute_job(job_id: str, settings: Settings | None = None,
         job = lifecycle.claim(session, job_id, name or worker_name(), settings=settings)
         if job is None:
             return "skipped"
-        attempt, spec = job.attempts, job.spec
+        attempt, spec, kind = job.attempts, job.spec, job.kind
+    if kind == "lookup_table":  # fan-out into chunk tasks (worker.lookup_chunks)
+        return lookup_chunks.start(job_id, attempt, spec, settings)
 
     from worker import pipeline
 

@@ -197,8 +197,8 @@ class ConditionsIn(Wire):
 
 
 # ------------------------------------------------------------------ analysis options per kind
-#: Kinds that run in this version; ``lookup_table`` is documented but has no routes yet.
-AVAILABLE_KINDS = ("frequency_domain", "time_domain", "flare_study")
+#: Kinds that run in this version.
+AVAILABLE_KINDS = ("frequency_domain", "time_domain", "flare_study", "lookup_table")
 #: Added-resistance method names (``solver.resistance.METHODS``, repeated so the schema module
 #: does not import the solver at import time; a unit test keeps the two equal).
 ADDED_RESISTANCE_METHODS = ("gerritsma_beukelman", "salvesen", "boese", "faltinsen_short_wave", "snnm",
@@ -395,8 +395,71 @@ def _default_flare_deg() -> tuple[float, ...]:
     return tuple(DEFAULT_FLARE_DEG)
 
 
+#: Largest lookup-table grid: speeds, headings, peak periods, regular-wave frequencies.
+MAX_LOOKUP_SPEEDS, MAX_LOOKUP_HEADINGS, MAX_LOOKUP_TP, MAX_LOOKUP_OMEGAS = 100, 73, 60, 200
+LookupSpeed = Annotated[float, Field(ge=0, le=MAX_SPEED_M_S, allow_inf_nan=False, strict=True)]
+LookupSpeedKn = Annotated[float, Field(ge=0, le=MAX_SPEED_KN, allow_inf_nan=False, strict=True)]
+LookupHeading = Annotated[float, Field(ge=0.0, le=180.0, allow_inf_nan=False, strict=True)]
+AddedResistanceMethod = Literal[ADDED_RESISTANCE_METHODS]  # type: ignore[valid-type]
+
+
+class LookupTableOptions(OptionsIn):
+    """``analysis.options`` of ``kind = "lookup_table"`` (worker.lookup_chunks, solver.lookup): the
+    grid of the table of mean added resistance per Hs^2 and the sea it is for. Every grid is
+    strictly increasing; defaults 0-25 kn in 1 kn, 0-180 deg in 15 deg, Tp 3-20 s in 1 s."""
+
+    speeds: list[LookupSpeed] | None = Field(None, min_length=1, max_length=MAX_LOOKUP_SPEEDS,
+                                             description="ship speeds of the table (m/s)")
+    speeds_kn: list[LookupSpeedKn] | None = Field(None, min_length=1, max_length=MAX_LOOKUP_SPEEDS,
+                                                  description="ship speeds of the table (knots), instead of speeds")
+    headings_deg: list[LookupHeading] | None = Field(
+        None, min_length=1, max_length=MAX_LOOKUP_HEADINGS, description="relative wave headings beta (deg, 0-180: "
+        "the hull is symmetric), 180 = head seas, 0 = following seas")
+    tp: list[Annotated[float, Field(ge=1.0, le=40.0, allow_inf_nan=False, strict=True)]] | None = Field(
+        None, min_length=1, max_length=MAX_LOOKUP_TP, description="peak periods Tp (s)")
+    spectrum: Literal["jonswap", "ittc", "bretschneider"] = Field("jonswap", description="wave spectrum")
+    gamma: Finite = Field(3.3, ge=1, le=20, description="JONSWAP peak enhancement factor (-)")
+    spreading: SpreadingIn | None = Field(None, description="short-crested spreading (cos2s); omitted = long-crested")
+    method: AddedResistanceMethod | list[AddedResistanceMethod] | None = Field(
+        None, description="added-resistance method(s) tabulated, the first one answers queries; default the "
+        "recommended method (combined)")
+    calm_water: CalmWaterIn | None = Field(None, description="calm-water resistance table: the table then also "
+                                           "answers added power and attainable speed")
+    omegas: list[WaveFrequency] | None = Field(
+        None, min_length=4, max_length=MAX_LOOKUP_OMEGAS, description="wave frequencies of the regular-wave runs "
+        "(rad/s, increasing); default 40 from 0.6 omega_p of the longest Tp to 3 omega_p of the shortest")
+    section_method: SectionMethod = Field("frank", description="sectional hydrodynamics: frank or lewis")
+
+    @model_validator(mode="after")
+    def _grid(self) -> "LookupTableOptions":
+        if self.speeds is not None and self.speeds_kn is not None:
+            raise _pointer_error("/speeds_kn", "give the speeds one way only: speeds and speeds_kn were both given")
+        for name in ("speeds", "speeds_kn", "headings_deg", "tp", "omegas"):
+            values = getattr(self, name) or []
+            for j in range(1, len(values)):
+                if values[j] <= values[j - 1]:
+                    raise _pointer_error(f"/{name}/{j}", f"{name} must increase strictly: item {j} ({values[j]:g}) "
+                                         f"is not above item {j - 1} ({values[j - 1]:g})")
+        if self.calm_water is not None:
+            speeds = self.speeds_m_s()
+            lo, hi = self.calm_water.speeds[0], self.calm_water.speeds[-1]
+            if min(speeds) < lo - 1e-9 or max(speeds) > hi + 1e-9:
+                raise _pointer_error("/calm_water/speeds", f"the calm-water table ({lo:g}-{hi:g} m/s) must cover "
+                                     f"the table's speeds ({min(speeds):g}-{max(speeds):g} m/s)")
+        return self
+
+    def speeds_m_s(self) -> list[float]:
+        """The table's speeds in m/s (default 0-25 kn in 1 kn)."""
+        from solver.lookup import DEFAULT_SPEEDS_KN
+
+        if self.speeds is not None:
+            return list(self.speeds)
+        return [v * KNOT for v in (self.speeds_kn if self.speeds_kn is not None else DEFAULT_SPEEDS_KN)]
+
+
 OPTIONS_MODELS: dict[str, type[OptionsIn]] = {
     "frequency_domain": FrequencyDomainOptions, "time_domain": TimeDomainOptions, "flare_study": FlareStudyOptions,
+    "lookup_table": LookupTableOptions,
 }
 
 
@@ -430,8 +493,7 @@ class AnalysisIn(Wire):
     """What to compute; ``options`` depend on the kind and may carry any extra fields."""
 
     kind: Literal["frequency_domain", "time_domain", "flare_study", "lookup_table"] = Field(
-        "frequency_domain", description="analysis kind: " + ", ".join(AVAILABLE_KINDS)
-        + " (lookup_table is planned and refused in this version)")
+        "frequency_domain", description="analysis kind: " + ", ".join(AVAILABLE_KINDS))
     options: OptionsObject = Field(
         default_factory=dict, description="kind-specific options (SI units): the known names are checked "
         "against the model of the kind (" + ", ".join(f"{kind}: {model.__name__}" for kind, model in OPTIONS_MODELS.items())
