@@ -217,6 +217,8 @@ def job_page(request: Request, job_id: JobId, session: SessionDep, who: CallerDe
     job = _job(session, who, job_id)
     document = _result(session, who, job)
     plots = catalog.catalog(document, job.spec) if document is not None else []
+    if plots:  # draw the ones not cached yet in page order while the browser shows the first ones
+        plot_cache.warm(request.app.state.sessionmaker, job, plots, document)
     return _page(request, "job.html", who, job=job_view.list_item(job), spec=job.spec,
                  case=job_view.case_summary(job.spec or {}), error=job.error,
                  peaks=job_view.peak_raos(document) if document else [],
@@ -235,6 +237,9 @@ def job_json(job_id: JobId, session: SessionDep, who: CallerDep) -> dict[str, An
 @router.get("/jobs/{job_id}/plots/{name}.svg")
 def job_plot(job_id: JobId, name: str, session: SessionDep, who: CallerDep) -> Response:
     job = _job(session, who, job_id)
+    data = plot_cache.cached(session, job.id, name) if job.status == "succeeded" else None
+    if data is not None:
+        return Response(data, media_type="image/svg+xml", headers={"Cache-Control": "private, max-age=3600"})
     document = _result(session, who, job)
     ref = catalog.find(name, document, job.spec) if document is not None else None
     if ref is None:

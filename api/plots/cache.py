@@ -5,13 +5,18 @@ running seakeep version (a release that draws differently renders again) and nev
 invalidated; rows go with their job (ON DELETE CASCADE). SVGs are stored zlib-compressed (a
 60 kB RAO plot is ~10 kB). Concurrent requests for one plot in this process render it once
 (a lock per key); two API processes may both render it, and the second insert is a no-op.
+
+A cached plot is answered without reading the result (:func:`cached`, a primary-key look-up).
+The job page starts :func:`warm` (a background thread rendering the job's missing plots in page
+order), so that the plots further down the page are drawn while the first ones are looked at.
 """
 from __future__ import annotations
 
+import logging
 import threading
 import time
 import zlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, Mapping
 
@@ -22,7 +27,9 @@ from api.db.models import Job, PlotCache, utcnow
 from api.plots.catalog import PlotRef
 from api.plots.render import render
 
-__all__ = ["svg", "version"]
+__all__ = ["svg", "cached", "warm", "version"]
+
+log = logging.getLogger(__name__)
 
 _locks: dict[tuple[str, str], threading.Lock] = {}
 _locks_guard = threading.Lock()
@@ -46,6 +53,11 @@ def _rendering(job_id: str, name: str) -> Iterator[None]:
     with _locks_guard:
         if _locks.get(key) is lock and not lock.locked():
             del _locks[key]
+
+
+def cached(session: Session, job_id: str, name: str) -> bytes | None:
+    """The stored SVG of plot ``name`` of ``job_id`` for this version, else None."""
+    return _cached(session, job_id, name)
 
 
 def _cached(session: Session, job_id: str, name: str) -> bytes | None:
@@ -76,3 +88,31 @@ def svg(session: Session, job: Job, ref: PlotRef, document: Mapping[str, Any]) -
             data = render(ref, document, job.spec)
             _store(session, job.id, ref.name, data, time.perf_counter() - start)
     return data
+
+
+_warming: set[str] = set()
+_warming_guard = threading.Lock()
+
+
+def warm(make_session: Callable[[], Session], job: Job, refs: Sequence[PlotRef], document: Mapping[str, Any]) -> bool:
+    """Render the plots ``refs`` of ``job`` that are not cached yet, in a background thread (one
+    per job at a time); a request for one of them meanwhile waits for it instead of drawing it
+    again. False when nothing was started (already warming)."""
+    with _warming_guard:
+        if job.id in _warming:
+            return False
+        _warming.add(job.id)
+
+    def run() -> None:
+        try:
+            with make_session() as session:
+                for ref in refs:
+                    svg(session, job, ref, document)
+        except Exception:  # noqa: BLE001 - a request renders the plot itself; the error is logged there
+            log.warning("warming the plots of job %s failed", job.id, exc_info=True)
+        finally:
+            with _warming_guard:
+                _warming.discard(job.id)
+
+    threading.Thread(target=run, name=f"plots-{job.id[:8]}", daemon=True).start()
+    return True

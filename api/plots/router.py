@@ -71,6 +71,10 @@ def get_plot(
     job_id: JobId, who: ReadKey, session: SessionDep,
     name: Annotated[str, Path(description="a plot name from `GET /v1/jobs/{id}/plots`, e.g. `rao-heave`")],
 ) -> Response:
+    job = service.get(session, who, job_id)  # 404 for another owner's job
+    data = plot_cache.cached(session, job.id, name) if job.status == "succeeded" else None
+    if data is not None:  # drawn before: no need to read the result
+        return Response(data, media_type="image/svg+xml", headers={"Cache-Control": "private, max-age=3600"})
     job, document = _job_and_document(session, who, job_id)
     refs = catalog.catalog(document, job.spec)
     ref = next((r for r in refs if r.name == name), None)

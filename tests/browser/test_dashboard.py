@@ -168,7 +168,8 @@ def test_job_page_shows_the_case_the_results_and_every_plot(server, admin, shot)
         start = time.perf_counter()
         admin.goto(f"{server.base}/admin/jobs/{job}", wait_until="load")  # load: every image is in
         timings.append(time.perf_counter() - start)
-    print(f"job page open with all plots loaded: first {timings[0]:.2f} s, again {timings[1]:.2f} s")
+    print(f"job page open (load event: HTML and the first two plots): first {timings[0]:.2f} s, "
+          f"again {timings[1]:.2f} s")
     assert admin.inner_text("#hull-name") == XSS and admin.dialogs == []
     assert "container-175" not in admin.inner_text("#case")
     assert "heave" in admin.inner_text("#peaks") and "σ" in admin.inner_text("#resistance-peak")
@@ -176,6 +177,10 @@ def test_job_page_shows_the_case_the_results_and_every_plot(server, admin, shot)
     images = admin.query_selector_all("#plots img")
     names = [img.get_attribute("data-plot") for img in images]
     assert "rao-heave" in names and "sea-state-hs5-tp8" in names and len(names) >= 10
+    for img in images:  # plots below the first two load when scrolled to (loading=lazy)
+        img.scroll_into_view_if_needed()
+        img.wait_for_element_state("visible")
+    admin.wait_for_function("() => [...document.querySelectorAll('#plots img')].every(i => i.complete)", timeout=90_000)
     sizes = admin.evaluate("() => [...document.querySelectorAll('#plots img')].map(i => [i.complete, i.naturalWidth, i.naturalHeight])")
     assert all(done and w > 0 and h > 0 for done, w, h in sizes), sizes
     for link in admin.query_selector_all("a.download"):
