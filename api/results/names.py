@@ -26,6 +26,9 @@ QUANTITIES: tuple[tuple[str, str, str], ...] = (
     ("added_resistance.methods.*.valid", "1", "1 where the method is defined, 0 where not (value 0 there)"),
     ("sections.a*", "kg m-1", "sectional added mass per unit length"),
     ("sections.b*", "kg s-1 m-1", "sectional damping per unit length"),
+    ("lookup_table.r_aw_per_hs2.*", "N m-2", "mean added resistance in irregular seas per significant wave "
+     "height squared: R_aw = Hs^2 * value"),
+    ("lookup_table.defined.*", "1", "1 where the method is defined at this node, 0 where not (value 0 there)"),
 )
 #: Coordinates: name -> (units, long_name, CF standard_name or "")
 COORDINATES: dict[str, tuple[str, str, str]] = {
@@ -37,6 +40,7 @@ COORDINATES: dict[str, tuple[str, str, str]] = {
     "flare_deg": ("degree", "bow flare change", ""),
     "amplitudes": ("m", "wave amplitude", ""),
     "t": ("s", "time", "time"),
+    "tp": ("s", "peak period of the wave spectrum", "sea_surface_wave_period_at_variance_spectral_density_maximum"),
     "x": ("m", "x from the aft perpendicular, forward positive", ""),
 }
 

@@ -1,36 +1,40 @@
-"""The result as a CF netCDF file (netCDF-3 64-bit offset, ``scipy.io.netcdf_file``).
+"""Results and lookup tables as CF-1.8 netCDF-4 files, written by xarray with the h5netcdf engine.
 
-One variable per numeric array of the document, named by its dotted path with ``.`` and other
-characters outside ``[A-Za-z0-9_]`` as ``_`` (``raos_heave_amplitude``; the path itself in the
-attribute ``seakeep_name``), on the dimensions :mod:`api.results.axes` declares (``speed``,
-``heading_deg``, ``omega``, ...) with their coordinate variables; units and long names from
-:mod:`api.results.names` (CF-1.8 conventions). Booleans (``valid``) are bytes with
-``flag_values``. Arrays without declared axes get their own ``<variable>_index`` dimension.
-Scalars and texts (hydrostatics, warnings, provenance) are in the global attribute
-``seakeep_metadata`` as JSON. No new dependency: scipy writes netCDF-3, which xarray, netCDF4
-and ncdump read.
+The one netCDF writer of the service: ``GET /v1/jobs/{id}/result.nc`` (and its alias
+``?format=netcdf``) and ``GET /v1/lookup-tables/{id}/table.nc`` (issue 11) are both
+:func:`iter_netcdf` of a document. The dataset (:func:`dataset`) has one variable per numeric
+array of the document, named by its dotted path with ``.`` and other characters outside
+``[A-Za-z0-9_]`` as ``_`` (``raos_heave_amplitude``; the path itself in the attribute
+``seakeep_name``; ``strip_section`` drops the section's name for files of one section:
+``r_aw_per_hs2_combined``), on the dimensions :mod:`api.results.axes` declares (``speed``,
+``heading_deg``, ``omega``, ``tp``, ...) with their coordinate variables; units, long names and CF
+``standard_name`` from :mod:`api.results.names`. Booleans (``valid``, ``defined``) are bytes with
+``flag_values`` / ``flag_meanings``. Arrays without declared axes get their own
+``<variable>_index`` dimension. Scalars and texts (hydrostatics, warnings, provenance) are in the
+global attribute ``seakeep_metadata`` as JSON. Variables are zlib-compressed (level 1).
 
-:func:`iter_netcdf` writes into a spooled temporary file (memory up to :data:`SPOOL_BYTES`,
-disk beyond) and yields it in chunks.
+``xarray.open_dataset(path)`` reads the file (with h5netcdf or netCDF4 installed), as do
+``ncdump`` and the netCDF-C library (netCDF-4 is HDF5 underneath). :func:`iter_netcdf` writes
+into a temporary file and yields it in chunks: a large result never sits in memory twice.
 """
 from __future__ import annotations
 
-import io
 import json
+import os
 import re
 import tempfile
 from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
-from scipy.io import netcdf_file
 
 from api.results.axes import as_array, walk
 from api.results.names import COORDINATES, describe
 from api.results.store import _without_arrays
 
-SPOOL_BYTES = 16 * 1024 * 1024
 CHUNK_BYTES = 1024 * 1024
+ENGINE = "h5netcdf"
+ENCODING = {"zlib": True, "complevel": 1}
 
 
 def _var_name(text: str) -> str:
@@ -38,69 +42,57 @@ def _var_name(text: str) -> str:
     return name if name[:1].isalpha() else "v_" + name
 
 
-def write_netcdf(document: dict[str, Any], fileobj: Any, title: str = "seakeep result") -> None:
-    """Write ``document`` (nested lists or numpy arrays) as netCDF to the open binary ``fileobj``."""
-    nc = netcdf_file(fileobj, "w", version=2)
-    nc.Conventions = "CF-1.8"
-    nc.title = title
+def dataset(document: dict[str, Any], title: str = "seakeep result", strip_section: bool = False) -> Any:
+    """The xarray Dataset of ``document`` (nested lists or numpy arrays), module docstring."""
+    import xarray as xr
+
     provenance = document.get("provenance") or {}
-    nc.source = f"seakeep {provenance.get('solver_version', '')}".strip()
-    nc.seakeep_metadata = json.dumps(_metadata(document), separators=(",", ":"))
-    taken: set[str] = set()
+    attrs = {"Conventions": "CF-1.8", "title": title,
+             "source": f"seakeep {provenance.get('solver_version', '')}".strip(),
+             "references": "docs/RESULTS.md, docs/ROUTING.md",
+             "seakeep_metadata": json.dumps(_metadata(document), separators=(",", ":"))}
+    coords: dict[str, Any] = {}
+    variables: dict[str, Any] = {}
     for leaf in walk(document):
         if not isinstance(leaf.value, (list, np.ndarray)):
             continue
         raw = np.asarray(leaf.value) if isinstance(leaf.value, np.ndarray) else None
         data = as_array(leaf.value)
         path = ".".join(str(p) for p in leaf.path)
-        name = _var_name(".".join([leaf.section, leaf.quantity]) if leaf.quantity else leaf.section)
-        while name in taken or name in nc.dimensions:
+        parts = [leaf.quantity] if strip_section and leaf.quantity else [leaf.section, leaf.quantity]
+        name = _var_name(".".join(p for p in parts if p))
+        while name in variables or name in coords:
             name += "_"
-        taken.add(name)
-        dims = _dimensions(nc, name, leaf, data.shape, taken)
-        if raw is not None and raw.dtype == bool:
-            var = nc.createVariable(name, "b", dims)
-            var[:] = raw.astype(np.int8)
-            var.flag_values = np.array([0, 1], dtype=np.int8)
-            var.flag_meanings = "false true"
-        else:
-            var = nc.createVariable(name, "d", dims)
-            var[:] = data
+        dims = _dimensions(coords, name, leaf, data.shape)
         units, long_name = describe(path)
-        if units:
-            var.units = units
-        var.long_name = long_name
-        var.seakeep_name = path
-    nc.flush()
-    detached = io.BytesIO()
-    detached.close()
-    nc.fp = detached  # the caller owns fileobj: netcdf_file.close() (also at garbage collection) would close it
+        var_attrs = {"long_name": long_name, "seakeep_name": path, **({"units": units} if units else {})}
+        if raw is not None and raw.dtype == bool:
+            values = raw.astype(np.int8)
+            var_attrs.update(flag_values=np.array([0, 1], dtype=np.int8), flag_meanings="false true")
+            var_attrs.pop("units", None)
+        else:
+            values = data
+        variables[name] = xr.Variable(dims, values, attrs=var_attrs)
+    return xr.Dataset(variables, coords={k: v for k, v in coords.items()}, attrs=attrs)
 
 
-def _dimensions(nc: Any, name: str, leaf: Any, shape: tuple[int, ...], taken: set[str]) -> tuple[str, ...]:
+def _dimensions(coords: dict[str, Any], name: str, leaf: Any, shape: tuple[int, ...]) -> tuple[str, ...]:
+    """The dimension names of a leaf, creating their coordinate variables on first use."""
+    import xarray as xr
+
     if leaf.axes is not None:
         dims = []
         for axis, values in leaf.axes:
-            if axis not in nc.dimensions:
-                nc.createDimension(axis, len(values))
-                coord = nc.createVariable(axis, "d", (axis,))
-                coord[:] = values
+            if axis not in coords:
                 units, long_name, standard = COORDINATES.get(axis, ("", axis, ""))
-                coord.units, coord.long_name = units, long_name
-                if standard:
-                    coord.standard_name = standard
-                taken.add(axis)
-            elif nc.dimensions[axis] != len(values):
+                attrs = {"units": units, "long_name": long_name, **({"standard_name": standard} if standard else {})}
+                coords[axis] = xr.Variable((axis,), np.asarray(values, dtype=float), attrs=attrs)
+            elif coords[axis].shape[0] != len(values):
                 break  # another array's axis of that name has another length: index this one
             dims.append(axis)
         else:
             return tuple(dims)
-    dims = []
-    for i, n in enumerate(shape):
-        dim = f"{name}_index" if len(shape) == 1 else f"{name}_index{i}"
-        nc.createDimension(dim, n)
-        dims.append(dim)
-    return tuple(dims)
+    return tuple(f"{name}_index" if len(shape) == 1 else f"{name}_index{i}" for i in range(len(shape)))
 
 
 def _metadata(document: dict[str, Any]) -> Any:
@@ -120,10 +112,23 @@ def _arrays_as_numpy(value: Any) -> Any:
     return value
 
 
-def iter_netcdf(document: dict[str, Any], title: str = "seakeep result") -> Iterator[bytes]:
+def write_netcdf(document: dict[str, Any], path: str, title: str = "seakeep result",
+                 strip_section: bool = False) -> None:
+    """Write ``document`` as a netCDF-4 file at ``path``."""
+    ds = dataset(document, title, strip_section)
+    encoding = {name: dict(ENCODING) for name in ds.data_vars}
+    ds.to_netcdf(path, engine=ENGINE, encoding=encoding)
+
+
+def iter_netcdf(document: dict[str, Any], title: str = "seakeep result",
+                strip_section: bool = False) -> Iterator[bytes]:
     """The netCDF bytes of ``document``, in chunks of :data:`CHUNK_BYTES`."""
-    with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES) as spool:
-        write_netcdf(document, spool, title)
-        spool.seek(0)
-        while chunk := spool.read(CHUNK_BYTES):
-            yield chunk
+    fd, path = tempfile.mkstemp(suffix=".nc", prefix="seakeep-")
+    os.close(fd)
+    try:
+        write_netcdf(document, path, title, strip_section)
+        with open(path, "rb") as fh:
+            while chunk := fh.read(CHUNK_BYTES):
+                yield chunk
+    finally:
+        os.unlink(path)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.io import netcdf_file
+import xarray as xr
 
 from worker_support import Workers, wait_until
 
@@ -86,10 +86,10 @@ def test_the_122640_case_grid_succeeds_and_its_views_agree(api_client, auth, wor
     nc_response = api_client.get(f"/v1/jobs/{job_id}/result", params={"format": "netcdf"})
     netcdf_s = time.monotonic() - t0
     assert nc_response.status_code == 200
-    nc = netcdf_file(io.BytesIO(nc_response.content), "r", mmap=False)
-    np.testing.assert_array_equal(nc.variables["raos_heave_amplitude"].data, heave)  # binary: exact
+    nc = xr.open_dataset(io.BytesIO(nc_response.content), engine="h5netcdf")
+    np.testing.assert_array_equal(nc["raos_heave_amplitude"].values, heave)  # binary: exact
     combined = np.asarray(document["added_resistance"]["methods"]["combined"]["raw_per_zeta2"])
-    np.testing.assert_array_equal(nc.variables["added_resistance_methods_combined_raw_per_zeta2"].data, combined)
+    np.testing.assert_array_equal(nc["added_resistance_methods_combined_raw_per_zeta2"].values, combined)
     nc.close()
 
     t0 = time.monotonic()
