@@ -31,8 +31,7 @@ from solver.hydrostatics import hydrostatics
 from solver.mass import MassProperties
 from solver.sections import SectionCache
 from solver.speedloss import METHOD as SPEED_LOSS_METHOD
-from worker.speed_blocks import (drop_intermediates, encounter_frequencies, merge_resistances, merge_strips,
-                                 speed_blocks)
+from worker.case_blocks import solve_in_blocks
 
 Progress = Callable[[float, str], None]
 
@@ -131,17 +130,12 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
     order = np.argsort(omegas)
     speeds = list(conditions.get("speeds", [0.0]))
     keep_sections = bool(options.get("include_sections"))
-    blocks = speed_blocks(len(speeds), len(conditions["headings_deg"]) * omegas.size)
-    # every block interpolates the 2D sections of the whole grid (one solution, one cache entry)
-    omega_e_max = float(np.abs(encounter_frequencies(omegas, np.asarray(speeds, dtype=float),
-                                                     conditions["headings_deg"], g)).max())
-    strips, resistances = [], []
-    for j, block in enumerate(blocks):  # one block unless the grid is large (worker.speed_blocks)
-        start, span = 0.05 + 0.80 * j / len(blocks), 0.80 / len(blocks)
-        strip = solve_strip(
+
+    def solve(headings_deg: list[float], section_omega_max: float | None, block_progress: Progress) -> Any:
+        return solve_strip(
             hull, mass,
-            speeds=speeds[block],
-            headings_deg=conditions["headings_deg"],
+            speeds=speeds,
+            headings_deg=headings_deg,
             omegas=omegas[order],
             rho=rho, g=g,
             section_method=options.get("section_method", "frank"),
@@ -150,18 +144,16 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
             transom_terms=bool(options.get("transom_terms", False)),
             **({"lateral_floor": options["lateral_floor"]} if "lateral_floor" in options else {}),
             depth=(spec.get("environment") or {}).get("depth"),
-            **({"section_omega_max": omega_e_max} if len(blocks) > 1 else {}),
-            progress=_scaled(progress, start, start + 0.65 / 0.80 * span),
+            **({"section_omega_max": section_omega_max} if section_omega_max is not None else {}),
+            progress=block_progress,
             section_cache=SECTION_CACHE,
         )
-        progress(start + 0.65 / 0.80 * span, "added resistance" if len(blocks) == 1
-                 else f"added resistance, speeds {block.start + 1}-{block.stop} of {len(speeds)}")
-        resistances.append(added_resistance(strip, hull, rho=rho, g=g,
-                                            methods=options.get("added_resistance_methods")))
-        strips.append(strip if len(blocks) == 1 else drop_intermediates(strip, keep_sections))
-        del strip  # the next block's intermediates replace this one's
-    strip, resistance = merge_strips(strips, keep_sections), merge_resistances(resistances)
-    del strips, resistances
+
+    # one block unless the grid is large (worker.case_blocks)
+    strip, resistance = solve_in_blocks(
+        solve, lambda strip: added_resistance(strip, hull, rho=rho, g=g,
+                                              methods=options.get("added_resistance_methods")),
+        speeds, conditions["headings_deg"], omegas[order], g, keep_sections, _scaled(progress, 0.05, 0.85))
     require_finite("strip theory (STF 1970, roll damping included)", {
         "roll damping": strip.roll_damping_b44, "motions": strip.motions})
     result["warnings"] += strip.warnings

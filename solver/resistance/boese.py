@@ -59,52 +59,46 @@ def boese(
     section_draft : (n_x,) mean section drafts A/B (m) (0 where dry).
     heave, pitch : complex (n_s, n_h, n_w);  roll : complex (n_s, n_h, n_w) or None.
     headings_deg : (n_h,);  omega : (n_w,) rad/s;  rho, g.
-    budget : bytes of the temporaries of one block of (speed, heading) rows (same numbers for any).
+    budget : bytes of the temporaries of one block of headings x speeds (the same numbers for any).
 
     Returns
     -------
     r_total, r_waterline : ndarray (n_s, n_h, n_w)
         N/m^2, positive = resistance; r_waterline is the relative-motion part of r_total.
     """
-    heave, pitch = np.asarray(heave), np.asarray(pitch)
-    n_s, n_h, n_w = heave.shape
-    x = np.asarray(x_rel, dtype=float)
-    y = np.asarray(half_breadth, dtype=float)
-    d = np.asarray(section_draft, dtype=float)
-    b = np.broadcast_to(np.deg2rad(np.asarray(headings_deg, dtype=float))[None, :], (n_s, n_h)).reshape(-1)
-    w = np.asarray(omega, dtype=float)
-    flat = [None if a is None else np.asarray(a).reshape(n_s * n_h, n_w) for a in (heave, pitch, roll)]
-    r_total, r_wl = np.empty(n_s * n_h * n_w), np.empty(n_s * n_h * n_w)
-    # the integrands along x are (n_x, cases): (speed, heading) rows in blocks of a byte budget
-    # (a dozen complex temporaries; 480 MB each for 241 x 122 640 cases in one piece)
-    for rows in blocks(n_s * n_h, 12 * 16.0 * x.size * n_w, budget):
-        cases = slice(rows.start * n_w, rows.stop * n_w)
-        total, wl = _boese_rows(x, y, d, *(None if a is None else a[rows] for a in flat), b[rows], w, rho=rho, g=g)
-        r_total[cases], r_wl[cases] = total.reshape(-1), wl.reshape(-1)
-    return r_total.reshape(n_s, n_h, n_w), r_wl.reshape(n_s, n_h, n_w)
-
-
-def _boese_rows(x_rel: np.ndarray, half_breadth: np.ndarray, section_draft: np.ndarray, heave: np.ndarray,
-                pitch: np.ndarray, roll: np.ndarray | None, beta: np.ndarray, omega: np.ndarray, *,
-                rho: float, g: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`boese` on rows of cases: motions (n_r, n_w), their headings ``beta`` (n_r,) in rad."""
-    x = x_rel[:, None, None]
-    y = half_breadth[:, None, None]
-    d = section_draft[:, None, None]
-    b = beta[None, :, None]
-    w = omega[None, None, :]
-    k = w**2 / g
-    cb, sb = np.cos(b), np.sin(b)
-    z_mid = heave[None] - x * pitch[None]
-    z_roll = 0.0 if roll is None else y * roll[None]
-    along = np.exp(-1j * k * x * cb)
-    s_p = along * np.exp(-1j * k * y * sb) - (z_mid + z_roll)
-    s_s = along * np.exp(+1j * k * y * sb) - (z_mid - z_roll)
-    dydx = np.gradient(half_breadth, x_rel)[:, None, None]
-    r_wl = -0.25 * rho * g * np.trapezoid((np.abs(s_p) ** 2 + np.abs(s_s) ** 2) * dydx, x_rel, axis=0)
-    f = rho * g * 2.0 * y * (1.0 - np.exp(-k * d)) * np.sinc(k * y * sb / np.pi) * along
-    f3 = np.trapezoid(f, x_rel, axis=0)
-    f5 = -np.trapezoid(x * f, x_rel, axis=0)
-    kk, cc = k[0], cb[0]
-    r_fk = 0.5 * kk * cc * np.imag(np.conj(heave) * f3 + np.conj(pitch) * f5)
-    return r_wl + r_fk, r_wl
+    motions = [None if a is None else np.asarray(a) for a in (heave, pitch, roll)]
+    n_s, n_h, n_w = np.broadcast_shapes(*(a.shape for a in motions if a is not None),
+                                        (1, np.size(headings_deg), np.size(omega)))
+    motions = [None if a is None else np.broadcast_to(a, (n_s, n_h, n_w)) for a in motions]
+    x = np.asarray(x_rel, dtype=float)[:, None, None, None]
+    y = np.asarray(half_breadth, dtype=float)[:, None, None, None]
+    d = np.asarray(section_draft, dtype=float)[:, None, None, None]
+    beta = np.deg2rad(np.asarray(headings_deg, dtype=float))
+    w = np.asarray(omega, dtype=float)[None, None, None, :]
+    dydx = np.gradient(np.asarray(half_breadth, dtype=float), x[:, 0, 0, 0])[:, None, None, None]
+    r_total, r_wl = np.empty((n_s, n_h, n_w)), np.empty((n_s, n_h, n_w))
+    # the integrands along x are (n_x, n_s, n_h, n_w), 480 MB per complex array for 241 x 122 640
+    # cases: blocks of headings (their wave factors, once for all speeds) and within them blocks of
+    # speeds (the relative motions), each block's temporaries within ``budget``
+    per_heading, per_case = 8 * 16.0 * x.size * n_w, 8 * 16.0 * x.size * n_w
+    for hb in blocks(n_h, per_heading + per_case, budget):
+        b = beta[hb][None, None, :, None]
+        k = w**2 / g
+        cb, sb = np.cos(b), np.sin(b)
+        along = np.exp(-1j * k * x * cb)
+        wave_p, wave_s = along * np.exp(-1j * k * y * sb), along * np.exp(+1j * k * y * sb)
+        f = rho * g * 2.0 * y * (1.0 - np.exp(-k * d)) * np.sinc(k * y * sb / np.pi) * along
+        f3 = np.trapezoid(f, x[:, 0, 0, 0], axis=0)
+        f5 = -np.trapezoid(x * f, x[:, 0, 0, 0], axis=0)
+        del along, f
+        n_hb = hb.stop - hb.start
+        for sp in blocks(n_s, per_case * n_hb, budget - per_heading * n_hb):
+            heave_b, pitch_b = motions[0][sp, hb], motions[1][sp, hb]
+            z_mid = heave_b[None] - x * pitch_b[None]
+            z_roll = 0.0 if roll is None else y * motions[2][sp, hb][None]
+            s_p = wave_p - (z_mid + z_roll)
+            s_s = wave_s - (z_mid - z_roll)
+            wl = -0.25 * rho * g * np.trapezoid((np.abs(s_p) ** 2 + np.abs(s_s) ** 2) * dydx, x[:, 0, 0, 0], axis=0)
+            r_fk = 0.5 * k[0] * cb[0] * np.imag(np.conj(heave_b) * f3 + np.conj(pitch_b) * f5)
+            r_total[sp, hb], r_wl[sp, hb] = wl + r_fk, wl
+    return r_total, r_wl

@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pytest
-from scipy.io import netcdf_file
 
 from api.problems import Problem
 from api.results import include
@@ -15,7 +14,7 @@ from api.results.csv_export import to_csv
 from api.results.netcdf import iter_netcdf
 from api.results.stream import iter_json
 from worker.pipeline import run_case_arrays
-from worker.speed_blocks import merge_warnings, speed_blocks
+from worker.case_blocks import heading_blocks, merge_warnings
 
 
 @pytest.fixture(scope="module")
@@ -60,14 +59,17 @@ def test_csv_of_the_arrays_equals_the_csv_of_the_lists(small):
 
 
 def test_netcdf_holds_the_arrays_on_named_dimensions_with_units(small):
-    nc = netcdf_file(io.BytesIO(b"".join(iter_netcdf(small))), "r", mmap=False)
-    heave = nc.variables["raos_heave_amplitude"]
-    assert heave.dimensions == (b"speed", b"heading_deg", b"omega") or heave.dimensions == ("speed", "heading_deg", "omega")
-    assert heave.units == b"m m-1"
-    np.testing.assert_array_equal(heave.data, small["raos"]["heave"]["amplitude"])
-    np.testing.assert_array_equal(nc.variables["speed"].data, [0.0, 5.0])
-    assert nc.Conventions == b"CF-1.8"
-    valid = nc.variables["added_resistance_methods_stawave2_valid"].data
+    import xarray as xr
+
+    nc = xr.open_dataset(io.BytesIO(b"".join(iter_netcdf(small))), engine="h5netcdf")
+    heave = nc["raos_heave_amplitude"]
+    assert heave.dims == ("speed", "heading_deg", "omega")
+    assert heave.attrs["units"] == "m m-1"
+    np.testing.assert_array_equal(heave.values, small["raos"]["heave"]["amplitude"])  # binary: exact
+    np.testing.assert_array_equal(nc["speed"].values, [0.0, 5.0])
+    assert nc.attrs["Conventions"] == "CF-1.8"
+    assert nc["speed"].attrs["standard_name"] == "platform_speed_wrt_sea_water"
+    valid = nc["added_resistance_methods_stawave2_valid"].values
     np.testing.assert_array_equal(valid.astype(bool), small["added_resistance"]["methods"]["stawave2"]["valid"])
     nc.close()
 
@@ -93,9 +95,13 @@ def test_join_puts_every_array_back(small):
     assert json.dumps(plain(join(skeleton, {a.name: a.data for a in arrays}))) == json.dumps(plain(small))
 
 
-def test_blocks_of_speeds_and_their_warnings_add_up():
-    assert speed_blocks(12, 10220, 40_000) == [slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)]
-    assert speed_blocks(3, 100_000, 40_000) == [slice(0, 1), slice(1, 2), slice(2, 3)]
-    merged = merge_warnings([["2 case(s) with |omega_e| < 0.0237 rad/s", "same"],
-                             ["3 case(s) with |omega_e| < 0.0237 rad/s", "same", "new"]])
-    assert merged == ["5 case(s) with |omega_e| < 0.0237 rad/s", "same", "new"]
+def test_blocks_of_headings_and_their_warnings_add_up():
+    # 0..180 by 45: sin(beta) pairs 0/180 and 45/135 stay together, each block increasing
+    blocks = heading_blocks([0, 45, 90, 135, 180], 3000, 6000)
+    assert [b.tolist() for b in blocks] == [[0, 4], [1, 3], [2]]
+    assert [b.tolist() for b in heading_blocks([180, 150], 10220, 40_000)] == [[0, 1]]  # small grid: one call
+    merged = merge_warnings([["2 case(s) with |omega_e| < 0.0237 rad/s", "same", "no value for headings 0, 45 deg"],
+                             ["3 case(s) with |omega_e| < 0.0237 rad/s", "same", "new",
+                              "no value for headings 2.5 deg"]])
+    assert merged == ["5 case(s) with |omega_e| < 0.0237 rad/s", "same", "no value for headings 0, 2.5, 45 deg",
+                      "new"]
