@@ -12,6 +12,9 @@ from api import openapi_docs
 from api.openapi_docs import DESCRIPTION
 from api.settings import Settings, get_settings
 
+#: The lookup-table query takes up to 100 000 points (api.lookups): its own body limit.
+LOOKUP_QUERY_PATH = r"/v1/lookup-tables/[^/]+/query"
+
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the app for ``settings`` (default: from the environment)."""
@@ -22,6 +25,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     from api.health.router import router as health_router
     from api.hulls.router import router as hulls_router
     from api.jobs.router import router as jobs_router
+    from api.lookups.router import router as lookups_router
     from api.plots.router import plots_router
 
     settings = settings or get_settings()
@@ -31,12 +35,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.metrics = make_registry(app)
     problems.install(app)
     openapi_docs.install(app)
-    for router in (hulls_router, jobs_router, plots_router, admin_router, health_router):
+    for router in (hulls_router, jobs_router, lookups_router, plots_router, admin_router, health_router):
         app.include_router(router)
     admin_pages.install(app)  # the dashboard under /admin (HTML, not in the OpenAPI description)
     # The middleware added last is the outermost: request latency includes the body check and the
     # wait for a database slot; the body limit answers 413 before a request takes a slot.
     app.add_middleware(DatabaseAdmission)
-    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
+    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
+                       larger=((LOOKUP_QUERY_PATH, settings.max_lookup_query_bytes, "SEAKEEP_MAX_LOOKUP_QUERY_BYTES"),))
     app.add_middleware(MetricsMiddleware, histogram=app.state.metrics.request_latency)
     return app

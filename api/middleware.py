@@ -1,6 +1,7 @@
 """ASGI middleware: request body size limit (413) and request latency metrics."""
 from __future__ import annotations
 
+import re
 import time
 from typing import Any
 
@@ -24,13 +25,21 @@ class BodyLimitMiddleware:
     actually received are counted too.
     """
 
-    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, larger: tuple[tuple[str, int, str], ...] = ()) -> None:
         self.app = app
         self.max_bytes = max_bytes
+        #: (path regex, limit, setting name): routes that take larger bodies (lookup-table queries)
+        self.larger = tuple((re.compile(pattern), limit, name) for pattern, limit, name in larger)
+
+    def _limit(self, scope: Scope) -> tuple[int, str]:
+        path = scope.get("path", "")
+        return next(((limit, name) for pattern, limit, name in self.larger if pattern.fullmatch(path)),
+                    (self.max_bytes, "SEAKEEP_MAX_BODY_BYTES"))
 
     def _too_large(self, scope: Scope, size: str) -> Any:
-        problem = Problem(413, f"the request body ({size}) exceeds the limit of {self.max_bytes} bytes "
-                          "(SEAKEEP_MAX_BODY_BYTES)", slug="body-too-large", limit_bytes=self.max_bytes)
+        limit, setting = self._limit(scope)
+        problem = Problem(413, f"the request body ({size}) exceeds the limit of {limit} bytes "
+                          f"({setting})", slug="body-too-large", limit_bytes=limit)
         return problem_response(problem, scope.get("path", ""))
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
@@ -39,7 +48,8 @@ class BodyLimitMiddleware:
             return
         headers = dict(scope.get("headers") or [])
         declared = headers.get(b"content-length")
-        if declared is not None and declared.isdigit() and int(declared) > self.max_bytes:
+        max_bytes = self._limit(scope)[0]
+        if declared is not None and declared.isdigit() and int(declared) > max_bytes:
             await self._too_large(scope, f"{int(declared)} bytes")(scope, receive, send)
             return
         received = 0
@@ -50,8 +60,8 @@ class BodyLimitMiddleware:
             message = await receive()
             if message["type"] == "http.request":
                 received += len(message.get("body", b""))
-                if received > self.max_bytes:
-                    raise BodyTooLarge(self.max_bytes)
+                if received > max_bytes:
+                    raise BodyTooLarge(max_bytes)
             return message
 
         async def tracking_send(message: Message) -> None:
@@ -64,7 +74,7 @@ class BodyLimitMiddleware:
             await self.app(scope, counting_receive, tracking_send)
         except BodyTooLarge:
             if not started:
-                await self._too_large(scope, f"more than {self.max_bytes} bytes")(scope, receive, send)
+                await self._too_large(scope, f"more than {max_bytes} bytes")(scope, receive, send)
 
 
 #: Methods that label the latency histogram as themselves; any other token is "other" (the

@@ -56,6 +56,8 @@ class Settings(BaseSettings):
 
     # request limits
     max_body_bytes: int = Field(1 * MIB, gt=0, description="largest accepted request body, bytes")
+    max_lookup_query_bytes: int = Field(16 * MIB, gt=0, description="largest body of a lookup-table query "
+                                        "(100 000 points), bytes")
     max_omegas: int = Field(500, gt=0, description="most wave frequencies (or wavelength ratios) per case")
     max_speeds: int = Field(50, gt=0, description="most forward speeds per case")
     max_headings: int = Field(73, gt=0, description="most wave headings per case")

@@ -87,8 +87,8 @@ def cancel_job(job_id: JobId, who: WriteKey, session: SessionDep, response: Resp
     "/{job_id}/result", summary="Get the result document (JSON, long-form CSV or netCDF)",
     description="The v1 result document of a succeeded job (409 problem before), streamed. "
     "`?format=csv` answers a long-form table, one row per array element: section, quantity, coordinates "
-    "(speed in m/s, heading_deg, omega in rad/s, ...), value (SI). `?format=netcdf` answers a CF-1.8 "
-    "netCDF-3 file: one variable per array on the dimensions speed, heading_deg, omega (...), with units. "
+    "(speed in m/s, heading_deg, omega in rad/s, ...), value (SI). `?format=netcdf` answers the CF-1.8 "
+    "netCDF-4 file of `/result.nc`: one variable per array on the dimensions speed, heading_deg, omega (...), with units. "
     "`?include=raos.heave,added_resistance` answers only those members (dotted paths into the document; "
     "raos.speed, raos.heading_deg and raos.omega always come along), in any format; an unknown name is a "
     "422 listing the allowed ones. See docs/RESULTS.md.",
@@ -103,3 +103,19 @@ def get_result(
                                          "members to answer, e.g. `raos.heave,added_resistance` (default: all)")] = None,
 ) -> Response:
     return result_views.answer(session, service.result_row(session, who, job_id), job_id, format, include)
+
+
+@router.get(
+    "/{job_id}/result.nc", summary="The result as CF-1.8 netCDF-4 (the file of ?format=netcdf)",
+    description="One dataset: the RAOs (amplitude, phase_deg) and added-resistance curves on the dimensions "
+    "speed, heading_deg, omega (lookup tables: speed, heading_deg, tp), with units and long names; readable by "
+    "`xarray.open_dataset`. `?include=` as for the result. See docs/RESULTS.md.",
+    responses={**problems(404, 422), 200: {"content": {"application/x-netcdf": {}}},
+               409: problem_doc("the job has not succeeded (yet)")},
+)
+def get_result_netcdf(
+    job_id: JobId, who: ReadKey, session: SessionDep,
+    include: Annotated[str | None, Query(max_length=2000, description="comma-separated dotted paths of the "
+                                         "members to answer (default: all)")] = None,
+) -> Response:
+    return result_views.answer(session, service.result_row(session, who, job_id), job_id, "netcdf", include)

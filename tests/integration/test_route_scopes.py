@@ -32,9 +32,19 @@ ROUTES: dict[tuple[str, str], str | None] = {
     ("GET", "/admin/jobs/{job_id}"): "jobs:read", ("GET", "/admin/api/jobs/{job_id}"): "jobs:read",
     ("GET", "/admin/jobs/{job_id}/plots/{name}.svg"): "jobs:read", ("GET", "/admin/jobs/{job_id}/result"): "jobs:read",
     ("POST", "/admin/jobs/{job_id}/cancel"): "jobs:write",
+    ("GET", "/v1/jobs/{job_id}/result.nc"): "jobs:read",
+    # lookup tables (issue 11): a key of the routing tools reads them, nothing else
+    ("GET", "/v1/lookup-tables"): "lookups:read", ("GET", "/v1/lookup-tables/{table_id}"): "lookups:read",
+    ("POST", "/v1/lookup-tables/{table_id}/query"): "lookups:read",
+    ("GET", "/v1/lookup-tables/{table_id}/table.nc"): "lookups:read",
+    ("GET", "/v1/lookup-tables/{table_id}/table.csv"): "lookups:read",
 }
-#: a key with a scope no route above needs (so every protected route must refuse it)
+#: a key with a scope the route does not need (so every protected route must refuse it)
 OTHER_SCOPE = "lookups:read"
+
+
+def _other_scope(scope: str) -> str:
+    return "jobs:write" if scope == OTHER_SCOPE else OTHER_SCOPE
 
 
 def _app_routes(app) -> set[tuple[str, str]]:
@@ -65,7 +75,8 @@ def test_a_protected_route_refuses_no_key_and_a_key_without_its_scope(api_client
     assert anonymous.status_code == 401, (method, path, anonymous.text)
     if ROUTES[(method, path)] == ANY_KEY:
         return
-    other = {"Authorization": f"Bearer {make_key([OTHER_SCOPE])}", "Accept": "application/json"}
+    other = {"Authorization": f"Bearer {make_key([_other_scope(ROUTES[(method, path)])])}",
+             "Accept": "application/json"}
     refused = api_client.request(method, url, headers=other, follow_redirects=False)
     assert refused.status_code == 403, (method, path, refused.text)
     assert refused.headers["content-type"].startswith("application/problem+json")

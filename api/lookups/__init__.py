@@ -1,0 +1,1 @@
+"""Added-resistance lookup tables (issue 11): list, describe, query, download (scope lookups:read)."""
