@@ -16,10 +16,13 @@ from sqlalchemy.orm import Session
 from api.auth.keys import Principal, verify_key
 from api.problems import Problem
 from api.settings import Settings
-from api.db.session import transaction
+from api.db.session import request_session, transaction
 
 
-def get_settings_dep(request: Request) -> Settings:
+# Dependencies that do no I/O are ``async def``: FastAPI runs a sync one on anyio's thread
+# pool, a hand-off per dependency per request (a POST made six).
+
+async def get_settings_dep(request: Request) -> Settings:
     return request.app.state.settings
 
 
@@ -27,7 +30,9 @@ SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 
 
 def get_session(request: Request) -> Iterator[Session]:
-    with transaction(request.app.state.sessionmaker) as session:
+    """The request's session, on one connection held from its first statement to its end
+    (``api.db.session.RequestSession``)."""
+    with transaction(lambda: request_session(request.app.state.sessionmaker)) as session:
         yield session
 
 
@@ -58,7 +63,7 @@ CurrentKey = Annotated[Principal, Depends(current_key)]
 def require(scope: str) -> Callable[[Principal], Principal]:
     """A dependency that answers 403 unless the caller's key has ``scope`` (admin has all)."""
 
-    def check(principal: CurrentKey) -> Principal:
+    async def check(principal: CurrentKey) -> Principal:
         if not principal.has(scope):
             raise Problem(403, f"this API key lacks the scope {scope!r} (it has: "
                           f"{', '.join(sorted(principal.scopes)) or 'none'})", slug="forbidden",

@@ -2,16 +2,25 @@
 
 The prefix is public (shown by ``seakeep keys list``) and finds the row; the secret is
 compared in constant time against its stored hash.
+
+A verified key is remembered in this process for :data:`CACHE_TTL_S` seconds (keyed by the
+database and the sha256 of the whole key, never the key itself), so that a client's stream of
+requests costs one ``api_keys`` SELECT per key every few seconds instead of one per request.
+The price: a key revoked by another process (``seakeep keys revoke``, another API process) is
+still accepted by this one for at most :data:`CACHE_TTL_S` seconds; a revocation through this
+process (:func:`revoke_key`: the admin API, the dashboard) takes effect here once it is committed.
 """
 from __future__ import annotations
 
 import hashlib
 import hmac
 import secrets
+import threading
+import time
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from sqlalchemy import select
+from sqlalchemy import event, select
 from sqlalchemy.orm import Session
 
 from api.db.models import ApiKey, utcnow
@@ -76,12 +85,52 @@ def split_key(plaintext: str) -> tuple[str, str] | None:
     return parts[1], parts[2]
 
 
+#: Seconds a verified key is trusted without reading its row again: the longest time a key
+#: revoked by another process stays usable in this one.
+CACHE_TTL_S = 5.0
+#: Keys remembered at most (the oldest are forgotten first).
+CACHE_MAX_KEYS = 1024
+#: (database URL, sha256 of the whole key) -> (principal, monotonic time it expires)
+_verified: dict[tuple[str, str], tuple[Principal, float]] = {}
+_verified_lock = threading.Lock()
+
+
+def _cache_key(session: Session, plaintext: str) -> tuple[str, str] | None:
+    bind = session.bind  # the engine: no connection is checked out for it
+    if bind is None:
+        return None
+    url = bind.engine.url.render_as_string(hide_password=False)
+    return url, hashlib.sha256(plaintext.encode()).hexdigest()
+
+
+def forget_verified(prefix: str | None = None) -> None:
+    """Forget the cached verifications of the key with ``prefix`` (every key when None)."""
+    with _verified_lock:
+        for key in [k for k, (p, _) in _verified.items() if prefix is None or p.prefix == prefix]:
+            del _verified[key]
+
+
 def verify_key(session: Session, plaintext: str, touch: bool = True) -> Principal | None:
-    """The principal of a valid, unrevoked key, else None; records ``last_used_at``."""
+    """The principal of a valid, unrevoked key, else None; records ``last_used_at`` (at most
+    once a minute). A key verified less than :data:`CACHE_TTL_S` ago is not read again."""
     parts = split_key(plaintext)
     if parts is None:
         return None
-    prefix, secret = parts
+    cache_key = _cache_key(session, plaintext)
+    now_s = time.monotonic()
+    cached = _verified.get(cache_key) if cache_key is not None else None
+    if cached is not None and cached[1] > now_s:
+        return cached[0]
+    principal = _verify_row(session, *parts, touch=touch)
+    if principal is not None and cache_key is not None:
+        with _verified_lock:
+            if len(_verified) >= CACHE_MAX_KEYS:
+                _verified.pop(next(iter(_verified)))
+            _verified[cache_key] = (principal, now_s + CACHE_TTL_S)
+    return principal
+
+
+def _verify_row(session: Session, prefix: str, secret: str, touch: bool) -> Principal | None:
     row = session.scalar(select(ApiKey).where(ApiKey.prefix == prefix))
     if row is None or row.revoked_at is not None:
         return None
@@ -100,4 +149,8 @@ def revoke_key(session: Session, prefix: str) -> bool:
     if row is None or row.revoked_at is not None:
         return False
     row.revoked_at = utcnow()
+    # this process stops accepting it at the commit (a request verified in between would
+    # otherwise cache the row as it was); other processes within CACHE_TTL_S
+    forget_verified(prefix)
+    event.listen(session, "after_commit", lambda _s: forget_verified(prefix), once=True)
     return True

@@ -12,7 +12,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import Engine, create_engine, event, exc as sa_exc
+from sqlalchemy import Connection, Engine, create_engine, event, exc as sa_exc
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -72,6 +72,38 @@ def get_sessionmaker(settings: Settings | None = None) -> sessionmaker[Session]:
     """A session factory of the configured database (objects stay usable after commit)."""
     settings = settings or get_settings()
     return sessionmaker(bind=get_engine(settings.database_url), expire_on_commit=False)
+
+
+class RequestSession(Session):
+    """A session that checks out ONE connection at its first statement and keeps it until
+    :meth:`close`, across its commits.
+
+    A session bound to the engine hands its connection back to the pool at each commit and
+    checks one out again (with a ``pool_pre_ping`` round trip) for the next statement: a
+    ``POST /v1/jobs`` did that twice. Bound to its own connection, a request pings once, and
+    it can never wait for a second connection while it holds one (``api.db.admission`` admits
+    as many requests as the pool has connections). Each commit still commits on the server.
+    """
+
+    _connection: Connection | None = None
+
+    def get_bind(self, *args: Any, **kwargs: Any) -> Any:
+        if self._connection is None:
+            self._connection = super().get_bind(*args, **kwargs).connect()
+        return self._connection
+
+    def close(self) -> None:
+        try:
+            super().close()
+        finally:
+            connection, self._connection = self._connection, None
+            if connection is not None:
+                connection.close()
+
+
+def request_session(make_session: sessionmaker[Session]) -> RequestSession:
+    """A :class:`RequestSession` configured as ``make_session`` (its engine, ``expire_on_commit``...)."""
+    return RequestSession(**make_session.kw)
 
 
 @contextmanager
