@@ -117,8 +117,13 @@ def chunk_arrays(spec: dict[str, Any], p: Plan, start: int, stop: int,
 
     case = {key: spec[key] for key in ("hull", "mass", "environment") if key in spec}
     case["conditions"] = {"speeds": p.speeds[start:stop], "headings_deg": p.headings_deg, "omegas": p.omegas}
-    case["analysis"] = {"kind": "frequency_domain",
-                        "options": {"added_resistance_methods": p.methods, "section_method": p.section_method}}
+    from api.schemas.case import LookupTableOptions
+
+    # the names this kind does not know pass through, as for every kind (api.schemas.case.OptionsIn)
+    options = {k: v for k, v in ((spec.get("analysis") or {}).get("options") or {}).items()
+               if k not in LookupTableOptions.model_fields}
+    case["analysis"] = {"kind": "frequency_domain", "options": {
+        **options, "added_resistance_methods": p.methods, "section_method": p.section_method}}
     doc = run_case_arrays(case, lambda f, m: progress(0.9 * f, m))
     g = float((spec.get("environment") or {}).get("g", 9.80665))
     arrays: dict[str, Any] = {}
