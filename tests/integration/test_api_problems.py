@@ -99,9 +99,12 @@ BAD_INPUTS = [
     ("51 points", lambda mk: json.dumps({**mk(), "points": [_POINT] * 51}).encode(), 422, "/points"),
     ("30 sea states x 30 points = 900 > 500", lambda mk: json.dumps(
         {**mk(), "sea_states": [_SEA] * 30, "points": [_POINT] * 30}).encode(), 422, "/points"),
-    # the lookup_table kind has no routes yet: it would be queued and never run
-    ("lookup_table is not available", lambda mk: json.dumps(_case(mk, _set(["analysis", "kind"], "lookup_table"))).encode(),
-     422, "/analysis/kind"),
+    # lookup_table options are checked with their pointers (issue 11)
+    ("lookup_table Tp not increasing", lambda mk: json.dumps(_case(mk, _set(["analysis"], {
+        "kind": "lookup_table", "options": {"tp": [8.0, 7.0]}}))).encode(), 422, "/analysis/options/tp/1"),
+    ("lookup_table heading beyond 180", lambda mk: json.dumps(_case(mk, _set(["analysis"], {
+        "kind": "lookup_table", "options": {"headings_deg": [0.0, 190.0]}}))).encode(), 422,
+     "/analysis/options/headings_deg/1"),
     ("a zero-breadth hull (every y = 0) floats nothing", lambda mk: json.dumps(_case(mk, _zero_breadth)).encode(),
      422, "/hull/stations"),
     # review round 3: each was a 202 that failed in the worker (or was stored silently)
