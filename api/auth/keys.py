@@ -20,7 +20,7 @@ import time
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from sqlalchemy import event, select
+from sqlalchemy import URL, event, select
 from sqlalchemy.orm import Session
 
 from api.db.models import ApiKey, utcnow
@@ -91,16 +91,15 @@ CACHE_TTL_S = 5.0
 #: Keys remembered at most (the oldest are forgotten first).
 CACHE_MAX_KEYS = 1024
 #: (database URL, sha256 of the whole key) -> (principal, monotonic time it expires)
-_verified: dict[tuple[str, str], tuple[Principal, float]] = {}
+_verified: dict[tuple[URL, bytes], tuple[Principal, float]] = {}
 _verified_lock = threading.Lock()
 
 
-def _cache_key(session: Session, plaintext: str) -> tuple[str, str] | None:
+def _cache_key(session: Session, plaintext: str) -> tuple[URL, bytes] | None:
     bind = session.bind  # the engine: no connection is checked out for it
     if bind is None:
         return None
-    url = bind.engine.url.render_as_string(hide_password=False)
-    return url, hashlib.sha256(plaintext.encode()).hexdigest()
+    return bind.engine.url, hashlib.sha256(plaintext.encode()).digest()
 
 
 def forget_verified(prefix: str | None = None) -> None:

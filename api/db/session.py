@@ -6,6 +6,7 @@ write the same file.
 """
 from __future__ import annotations
 
+import json
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -28,6 +29,27 @@ POOL_MAX_OVERFLOW = 10
 PG_CONNECT_TIMEOUT_S = 5
 
 
+class EncodedJSON(dict):  # type: ignore[type-arg]
+    """A JSON object that carries its JSON text: a JSON column stores that text as it is.
+
+    A job's 13 kB spec is encoded once, for its hash (``api.jsonutil.canonical_json``), and the
+    INSERT sends the same text instead of encoding the object a second time. The text must be
+    the encoding of the object (build it with :meth:`of`)."""
+
+    __slots__ = ("text",)
+
+    @classmethod
+    def of(cls, value: dict[str, Any], text: str) -> "EncodedJSON":
+        out = cls(value)
+        out.text = text
+        return out
+
+
+def _json_serializer(value: Any) -> str:
+    """The engines' JSON encoder: an :class:`EncodedJSON` as its text, anything else by ``json.dumps``."""
+    return value.text if type(value) is EncodedJSON else json.dumps(value)
+
+
 def _sqlite_pragmas(dbapi_conn: Any, _record: Any) -> None:
     cursor = dbapi_conn.cursor()
     cursor.execute("PRAGMA journal_mode=WAL")
@@ -43,7 +65,8 @@ def make_engine(url: str) -> Engine:
         if parsed.database and parsed.database != ":memory:":
             Path(parsed.database).parent.mkdir(parents=True, exist_ok=True)
         engine = create_engine(
-            url, connect_args={"timeout": SQLITE_BUSY_TIMEOUT_MS / 1000, "check_same_thread": False}
+            url, connect_args={"timeout": SQLITE_BUSY_TIMEOUT_MS / 1000, "check_same_thread": False},
+            json_serializer=_json_serializer,
         )  # a file database gets QueuePool(POOL_SIZE, POOL_MAX_OVERFLOW) by default; :memory: a singleton
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
@@ -52,7 +75,7 @@ def make_engine(url: str) -> Engine:
         # a database host that vanished (no RST) must not hang a request or a worker for minutes
         connect_args["connect_timeout"] = PG_CONNECT_TIMEOUT_S
     return create_engine(url, pool_pre_ping=True, connect_args=connect_args, pool_size=POOL_SIZE,
-                         max_overflow=POOL_MAX_OVERFLOW)
+                         max_overflow=POOL_MAX_OVERFLOW, json_serializer=_json_serializer)
 
 
 _ENGINES: dict[str, Engine] = {}

@@ -18,7 +18,8 @@ from api.jobs import idempotency
 from api.jobs.checks import check_spec
 from api.jobs.schemas import JobOut
 from api.jobs.views import job_out
-from api.jsonutil import spec_hash
+from api.db.session import EncodedJSON
+from api.jsonutil import canonical_json
 from api.pagination import page, paginate
 from api.problems import Problem, invalid
 from api.queue import enqueue
@@ -67,7 +68,8 @@ def inline_spec(case: CaseIn) -> dict[str, Any]:
     """The stored spec of a case with an inline hull (pure: no session, no key).
 
     Checks the geometry semantics (``api.hulls.service.check_geometry``: ``HullError`` with its
-    pointer, a 422 in the API), converts ``speeds_kn`` / ``froude_numbers`` to m/s and checks the
+    pointer, a 422 in the API; a geometry that passed lately is not checked again,
+    ``require_valid_geometry``), converts ``speeds_kn`` / ``froude_numbers`` to m/s and checks the
     rules the solver would otherwise apply only in the worker (``api.jobs.checks.check_spec``:
     ``SolverError``, a 422). ``seakeep solve`` uses it, so the local path and ``POST /v1/jobs``
     store the same spec.
@@ -76,9 +78,9 @@ def inline_spec(case: CaseIn) -> dict[str, Any]:
         raise invalid("/hull_id", "a registered hull needs the service; give 'hull' and 'mass' inline")
     spec = case.model_dump(mode="json", exclude_none=True)
     spec.pop("force", None)
-    # the geometry checks (build_hull, ~1.5 ms for the Wigley example) stay at submission: a bad
+    # the geometry checks (build_hull, ~2 ms for the Wigley example) stay at submission: a bad
     # contour or a hull that floats nothing is a 422 naming the field, not a failed job
-    hulls.check_geometry(case.hull)
+    hulls.require_valid_geometry(case.hull)
     return _checked(spec, case)
 
 
@@ -149,7 +151,9 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
             session.commit()
             return 202, body, None
     spec, hull_id = build_spec(session, who, case)
-    digest = spec_hash(spec)
+    # encoded once: the hash (jsonutil.spec_hash: the spec has no "force") and the stored row
+    spec = EncodedJSON.of(spec, canonical_json(spec))
+    digest = hashlib.sha256(spec.text.encode()).hexdigest()
     if not case.force:
         _serialise_identical(session, who.owner, digest)
         earlier = session.scalar(
@@ -167,8 +171,9 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
               cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id, created_at=utcnow(),
               idempotency_key=key)
     session.add(job)
-    body = answer_body(job)
+    body: dict[str, Any] = {}  # the answer is made once the job is sent (_send)
     if slot is not None:
+        body = answer_body(job)
         idempotency.record(session, slot, job.id, 202, body)
     session.commit()  # job and key together, before any worker can hear of the job (and the lock is released)
     return 202, body, job

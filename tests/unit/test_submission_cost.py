@@ -1,0 +1,126 @@
+"""What one ``POST /v1/jobs`` costs the API (issue 13 item 10): the SQL statements and connection
+checkouts of a keyed and an unkeyed submission have upper bounds (a regression that adds a
+round trip fails here), the spec is encoded once for its hash and its row, and a hull geometry
+that passed the submission check is not checked again.
+
+Through the whole app (auth, admission, route, service) on the embedded SQLite; the same counts
+on PostgreSQL, with its advisory lock, are in tests/integration/test_submission_cost_postgres.py.
+"""
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+from sqlalchemy import event, select
+
+from api.app import create_app
+from api.auth.keys import create_key
+from api.db.migrate import upgrade
+from api.db.models import Job
+from api.db.session import dispose_engines, get_engine, session_scope
+from api.hulls import service as hulls
+from api.jobs import service
+from api.jsonutil import spec_hash
+from api.schemas.case import CaseIn
+from api.settings import Settings
+
+CASE = json.loads((Path(__file__).resolve().parents[2] / "examples" / "wigley3-case.json").read_text())
+
+#: Statements of one POST once the key is verified (cached), on SQLite: the reuse SELECT, the
+#: job INSERT and the enqueue's UPDATE ... RETURNING; with a key also the key's SELECT, INSERT
+#: and the UPDATE of its recorded answer.
+UNKEYED_MAX_STATEMENTS = 3
+KEYED_MAX_STATEMENTS = 6
+
+
+def count_calls(engine: Any) -> Callable[[], dict[str, int]]:
+    """Counters of ``engine``'s statements and pool checkouts since the last call (then reset)."""
+    seen = {"statements": 0, "checkouts": 0}
+
+    def statement(*_: Any) -> None:
+        seen["statements"] += 1
+
+    def checkout(*_: Any) -> None:
+        seen["checkouts"] += 1
+
+    event.listen(engine, "before_cursor_execute", statement)
+    event.listen(engine.pool, "checkout", checkout)
+
+    def take() -> dict[str, int]:
+        out = dict(seen)
+        seen.update(statements=0, checkouts=0)
+        return out
+
+    return take
+
+
+def case(omega: float, name: str = "wigley-III") -> dict[str, Any]:
+    doc = json.loads(json.dumps(CASE))
+    doc["hull"]["name"] = name
+    doc["conditions"] = {"speeds": [1.085], "headings_deg": [180], "omegas": [omega]}
+    return doc
+
+
+@pytest.fixture
+def app_on_sqlite(tmp_path, monkeypatch) -> Iterator[tuple[TestClient, dict[str, str], Settings]]:
+    settings = Settings(home=tmp_path, database_url=f"sqlite:///{tmp_path}/seakeep.db", embedded_worker=False)
+    upgrade(settings.database_url)
+    monkeypatch.setattr(service, "enqueue", lambda job_id, settings: None)  # no broker in a unit test
+    with session_scope(settings) as session:
+        key = create_key(session, "alice", ["jobs:read", "jobs:write"])
+    with TestClient(create_app(settings)) as client:
+        yield client, {"Authorization": f"Bearer {key}"}, settings
+    dispose_engines()
+
+
+def test_one_post_sends_a_bounded_number_of_statements_on_one_connection(app_on_sqlite):
+    client, auth, settings = app_on_sqlite
+    calls = count_calls(get_engine(settings.database_url))
+    assert client.post("/v1/jobs", json=case(1.0), headers=auth).status_code == 202  # verifies the key
+    calls()
+    assert client.post("/v1/jobs", json=case(1.1), headers=auth).status_code == 202
+    unkeyed = calls()
+    keyed_headers = {**auth, "Idempotency-Key": "k1"}
+    assert client.post("/v1/jobs", json=case(1.2), headers=keyed_headers).status_code == 202
+    keyed = calls()
+    print(f"unkeyed POST {unkeyed}, keyed POST {keyed}")
+    assert unkeyed["statements"] <= UNKEYED_MAX_STATEMENTS and unkeyed["checkouts"] == 1
+    assert keyed["statements"] <= KEYED_MAX_STATEMENTS and keyed["checkouts"] == 1
+    assert client.post("/v1/jobs", json=case(1.2), headers=keyed_headers).status_code == 202  # replayed
+    assert calls()["statements"] <= 1  # the key's SELECT, nothing else
+
+
+def test_the_stored_spec_is_the_text_its_hash_was_taken_of(app_on_sqlite):
+    client, auth, settings = app_on_sqlite
+    answer = client.post("/v1/jobs", json=case(1.3), headers=auth).json()
+    with session_scope(settings) as session:
+        job = session.scalar(select(Job).where(Job.id == answer["id"]))
+    assert job.spec_hash == spec_hash(job.spec) == answer["spec_hash"]
+    assert job.spec == service.inline_spec(CaseIn.model_validate(case(1.3)))
+
+
+def test_a_geometry_that_passed_is_not_checked_again_and_a_bad_one_always_is(monkeypatch):
+    checks: list[str] = []
+    real = hulls.check_geometry
+    monkeypatch.setattr(hulls, "check_geometry", lambda hull, pointer="/hull": checks.append(hull.name) or real(hull, pointer))
+    monkeypatch.setattr(hulls, "_checked_geometries", type(hulls._checked_geometries)())
+    good = CaseIn.model_validate(case(1.0, name="first"))
+    renamed = CaseIn.model_validate(case(1.0, name="second"))  # same numbers, another name
+    service.inline_spec(good)
+    service.inline_spec(renamed)
+    assert checks == ["first"]
+    bad_doc = case(1.0, name="bad")
+    bad_doc["hull"]["stations"][3]["offsets"][5][1] = -1.0  # z decreases from keel to deck
+    for _ in range(2):
+        with pytest.raises(ValueError) as info:
+            service.inline_spec(CaseIn.model_validate(bad_doc))
+        assert getattr(info.value, "pointer", "").startswith("/hull/stations/3/offsets")
+    assert checks == ["first", "bad", "bad"]
+    moved = case(1.0, name="moved")
+    moved["hull"]["stations"][3]["offsets"][5][0] += 1e-6  # any number changed: checked again
+    service.inline_spec(CaseIn.model_validate(moved))
+    assert checks[-1] == "moved"
