@@ -542,6 +542,14 @@ def build_hull(
     # midship coefficient and the prismatic coefficient of such a hull were NaN.
     area = hull.section_area()
     afloat = np.flatnonzero(area > 0)
+    if len(afloat) < 2:
+        # found by the contour property test: one wetted end station floats no length of hull
+        # (zero volume by the strip integrals; the time domain's result was NaN)
+        raise HullError(
+            join_pointer(pointer, "draft"),
+            f"only {len(afloat)} station has immersed area at the draft {_fmt(draft)} m: a hull needs "
+            "at least 2 wetted stations (a length in the water)",
+        )
     for i in np.flatnonzero((area <= 0) & ~dry):
         if afloat[0] < i < afloat[-1]:
             s = stations[i]

@@ -122,3 +122,14 @@ def test_station_without_immersed_area_between_floating_stations_is_refused():
     doc["stations"][0]["offsets"] = [[0.0, 0.0], [0.0, 2.0], [0.0, 3.0]]     # a stem at an end is fine
     doc["stations"][1]["offsets"] = doc["stations"][2]["offsets"]
     assert hull_from_dict(doc).warnings == ()
+
+
+def test_a_hull_wetted_at_one_station_only_is_refused_at_the_draft():
+    # found by tests/unit/test_property_contours.py: the time domain's result was NaN
+    doc = _box_doc([[0.0, 0.0], [1.0, 0.0]])
+    for st in doc["stations"][:2]:
+        st["offsets"] = [[0.0, 1.2], [1.0, 1.2], [1.0, 2.0]]      # keels above the waterline
+    with pytest.raises(HullError) as info:
+        hull_from_dict(doc)
+    assert info.value.pointer == "/hull/draft"
+    assert "at least 2 wetted stations" in str(info.value)
