@@ -183,9 +183,12 @@ def test_job_page_shows_the_case_the_results_and_every_plot(server, admin, shot)
     admin.wait_for_function("() => [...document.querySelectorAll('#plots img')].every(i => i.complete)", timeout=90_000)
     sizes = admin.evaluate("() => [...document.querySelectorAll('#plots img')].map(i => [i.complete, i.naturalWidth, i.naturalHeight])")
     assert all(done and w > 0 and h > 0 for done, w, h in sizes), sizes
-    for link in admin.query_selector_all("a.download"):
-        answer = admin.request.get(server.base + link.get_attribute("href"))
-        assert answer.status == 200, (link.get_attribute("href"), answer.status)
+    for link in admin.query_selector_all("a.download"):  # JSON, CSV, netCDF
+        start = time.perf_counter()
+        answer = admin.request.get(server.base + link.get_attribute("href"), timeout=120_000)
+        assert answer.status == 200 and answer.body(), (link.get_attribute("href"), answer.status)
+        print(f"download {link.get_attribute('data-format')}: {len(answer.body())} bytes in "
+              f"{time.perf_counter() - start:.2f} s")
     shot(admin, "job")
 
 
