@@ -1,4 +1,4 @@
-"""``seakeep serve [--host 127.0.0.1] [--port 8000] [--no-worker]``: run the HTTP API.
+"""``seakeep serve [--host 127.0.0.1] [--port 8000] [--no-worker] [--workers N] [--access-log]``: run the HTTP API.
 
 Before uvicorn starts:
 
@@ -14,7 +14,14 @@ Before uvicorn starts:
    (and no ``--no-worker``), ONE child process ``python -m seakeep.cli worker --pool solo
    --concurrency 1`` is started; it is terminated when serve exits.
 
-Then uvicorn runs the factory ``api.app:create_app``.
+Then uvicorn runs the factory ``api.app:create_app`` (uvloop and httptools, which
+``uvicorn[standard]`` brings, are picked by uvicorn's ``auto``), in ``--workers`` processes
+(``SEAKEEP_API_WORKERS``, default 1). One API process is one Python interpreter: the CPU work
+of requests (JSON, validation, SQLAlchemy) runs one at a time under its GIL, so a production host
+with cores to spare runs several (docs/BENCHMARKS.md has the figures). The embedded SQLite mode
+stays one process (its submissions are serialised by a lock of that process). The access log
+(one line per request) is off unless ``--access-log`` (``SEAKEEP_ACCESS_LOG=true``): the request
+latency histogram of ``/metrics`` counts the requests instead.
 """
 from __future__ import annotations
 
@@ -109,6 +116,27 @@ def stop_worker(proc: subprocess.Popen[bytes]) -> None:
         proc.wait()
 
 
+def env_flag(name: str) -> bool:
+    """A boolean environment variable (true/1/yes/on), false when unset."""
+    return os.environ.get(name, "").strip().lower() in ("1", "true", "yes", "on")
+
+
+def api_workers(given: int | None, settings: Settings) -> int:
+    """The number of API processes: ``given``, else ``SEAKEEP_API_WORKERS``, else 1; ValueError
+    for one below 1, or above 1 on the embedded SQLite database (one process)."""
+    raw = given if given is not None else os.environ.get("SEAKEEP_API_WORKERS", "1")
+    try:
+        n = int(raw)
+    except ValueError:
+        raise ValueError(f"SEAKEEP_API_WORKERS must be a whole number of processes (got {raw!r})") from None
+    if n < 1:
+        raise ValueError(f"the number of API processes must be at least 1 (got {n})")
+    if n > 1 and settings.is_embedded_database:
+        raise ValueError(f"the embedded SQLite database is served by one API process (asked for {n}); "
+                         "use PostgreSQL (SEAKEEP_DATABASE_URL) for several")
+    return n
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="seakeep serve",
@@ -117,6 +145,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--host", default="127.0.0.1", help="bind address (default %(default)s)")
     parser.add_argument("--port", type=int, default=8000, help="port (default %(default)s)")
     parser.add_argument("--no-worker", action="store_true", help="do not start the embedded worker")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="API processes (default SEAKEEP_API_WORKERS or 1; the embedded SQLite mode runs one)")
+    parser.add_argument("--access-log", action="store_true", default=None,
+                        help="log one line per request (default SEAKEEP_ACCESS_LOG or off)")
     args = parser.parse_args(argv)
 
     try:
@@ -134,6 +166,12 @@ def main(argv: list[str] | None = None) -> int:
               f"({type(exc).__name__}); check SEAKEEP_DATABASE_URL and that the server is up",
               file=sys.stderr)
         return 1
+    try:
+        workers = api_workers(args.workers, settings)
+    except ValueError as exc:
+        print(f"seakeep serve: {exc}", file=sys.stderr)
+        return 2
+    access_log = args.access_log if args.access_log is not None else env_flag("SEAKEEP_ACCESS_LOG")
     if note:
         print(note, flush=True)
     key = ensure_admin_key(settings)
@@ -154,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
         import uvicorn
 
         uvicorn.run("api.app:create_app", factory=True, host=args.host, port=args.port,
-                    log_level=settings.log_level)
+                    log_level=settings.log_level, workers=workers, access_log=access_log)
     finally:
         if worker is not None:
             stop_worker(worker)

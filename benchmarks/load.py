@@ -118,11 +118,8 @@ class Stack:
             key = create_key(session, "bench", ["jobs:read", "jobs:write"], "load benchmark")
         port = free_port()
         self.base = f"http://127.0.0.1:{port}"
-        serve = [sys.executable, "-m", "seakeep.cli", "serve", "--no-worker", "--port", str(port)]
-        if self.api_workers > 1:  # uvicorn's own process manager, same factory
-            serve = [sys.executable, "-m", "uvicorn", "api.app:create_app", "--factory", "--port", str(port),
-                     "--workers", str(self.api_workers), "--log-level", "warning"]
-        self._spawn(serve, "api")
+        self._spawn([sys.executable, "-m", "seakeep.cli", "serve", "--no-worker", "--port", str(port),
+                     "--workers", str(self.api_workers)], "api")
         for n in range(self.n_workers):
             self._spawn([sys.executable, "-m", "seakeep.cli", "worker", "--pool", "solo", "--concurrency", "1",
                          "--loglevel", "warning", "--hostname", f"bench{n}-{self.name}@%h"], f"worker-{n}")
@@ -270,7 +267,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--clients", type=int, default=20, help="concurrent clients (default %(default)s)")
     parser.add_argument("--jobs", type=int, default=200, help="distinct cases per mode (default %(default)s)")
     parser.add_argument("--workers", type=int, default=2, help="Celery workers (default %(default)s)")
-    parser.add_argument("--api-workers", type=int, default=1, help="uvicorn processes (default %(default)s)")
+    parser.add_argument("--api-workers", type=int, default=1, help="API processes, seakeep serve --workers "
+                        "(default %(default)s)")
     parser.add_argument("--modes", default="plain,keyed", help="plain, keyed or both (default %(default)s)")
     parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
     parser.add_argument("--redis", default="redis://127.0.0.1:6379/14")
@@ -282,7 +280,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         key = stack.start()
         print(f"# {args.clients} clients, {args.jobs} jobs per mode, {args.workers} workers, "
-              f"{args.api_workers} API process(es), {os.cpu_count()} CPUs; logs in {stack.logs}")
+              f"{args.api_workers} API process(es), {os.cpu_count()} CPUs, load average "
+              f"{os.getloadavg()[0]:.2f} at the start; logs in {stack.logs}")
         print(f"{'call':<22} {'n':>6} {'per s':>8} {'p50 ms':>9} {'p99 ms':>9} {'max ms':>9}  status codes")
         all_ids: dict[str, str] = {}
         for mode in args.modes.split(","):
@@ -296,6 +295,7 @@ def main(argv: list[str] | None = None) -> int:
         print(row("GET while draining", polls, max(time.perf_counter() - start, 1e-9)))
         print(f"# drained in {time.perf_counter() - start:.1f} s")
         report_integrity(stack, args, all_ids, status)
+        print(f"# load average {os.getloadavg()[0]:.2f} at the end")
     finally:
         stack.close()
     return 0

@@ -124,3 +124,19 @@ def test_a_geometry_that_passed_is_not_checked_again_and_a_bad_one_always_is(mon
     moved["hull"]["stations"][3]["offsets"][5][0] += 1e-6  # any number changed: checked again
     service.inline_spec(CaseIn.model_validate(moved))
     assert checks[-1] == "moved"
+
+
+def test_serve_runs_several_api_processes_on_postgresql_only(tmp_path, monkeypatch):
+    from api.server import api_workers
+
+    pg = Settings(home=tmp_path, database_url="postgresql+psycopg://u@db/seakeep", embedded_worker=False)
+    sqlite = Settings(home=tmp_path, database_url=f"sqlite:///{tmp_path}/seakeep.db")
+    monkeypatch.delenv("SEAKEEP_API_WORKERS", raising=False)
+    assert api_workers(None, pg) == 1 and api_workers(3, pg) == 3
+    monkeypatch.setenv("SEAKEEP_API_WORKERS", "2")
+    assert api_workers(None, pg) == 2
+    with pytest.raises(ValueError, match="embedded SQLite database is served by one API process"):
+        api_workers(None, sqlite)
+    assert api_workers(1, sqlite) == 1
+    with pytest.raises(ValueError, match="at least 1"):
+        api_workers(0, pg)
