@@ -27,6 +27,14 @@ Areas are interpolated with cubic Hermite polynomials using dA/d delta = B (exac
 nodes); everything else linearly. Outside the grid values are held at the end levels and the
 caller is told (:attr:`DraftTable.levels` spans the range it was asked for).
 
+Deck edge (issue 14): a level above a station's deck edge is capped there, i.e. the station is
+wetted up to its deck edge and no further. Water above the deck edge is green water on the
+deck, which this strip model does not carry (no buoyancy, no added mass of its own), so every
+quantity keeps its deck-edge value and the area stops growing (the Hermite slope is 0 at a
+capped level: :attr:`DraftTable.capped`). :func:`capped_levels` says where; the time domain
+warns when a run gets there. A dry level (waterline at or below the keel) has zero area and
+zero coefficients (sections shallower than ``_MIN_DRAFT_FRACTION`` of the draft count as dry).
+
 Cost: the 2D solves (~2.5 ms per contour on one core) are the table's price, so a table may be
 built with only part of its levels solved (``solve_range``, e.g. the range the linear response
 reaches) and solves the others on demand, the first time a lookup lands in one of their cells
@@ -56,6 +64,7 @@ __all__ = [
     "section_quantities",
     "section_quantities_batch",
     "smith_factor",
+    "capped_levels",
 ]
 
 #: Order of the linearly interpolated quantities along the first axis of ``DraftTable.values``.
@@ -225,7 +234,7 @@ def section_quantities_batch(
     zw0 = np.asarray(hull.waterline_z(), dtype=float)
     n = hull.n_stations
     deltas = np.atleast_2d(np.asarray(deltas, dtype=float))
-    zw = zw0[None, :] + deltas
+    zw = capped_levels(hull, (zw0[None, :] + deltas).T)[0].T  # capped at the deck edges, as the tables
     props = [hull.section_integrals(row) for row in zw]
     breadth = np.array([p["breadth"] for p in props])
     stations = np.tile(np.arange(n), len(zw))
@@ -282,13 +291,23 @@ def _hydro_quantities(
     return out
 
 
-def _cell_rows(area: np.ndarray, values: np.ndarray, h: float) -> np.ndarray:
+def capped_levels(hull: Hull, waterline_z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Waterlines ``waterline_z`` (n_stations, ...) (m above base) capped at each station's deck
+    edge, and where they were (True above the deck edge, beyond the hull's tolerance)."""
+    deck = np.array([s.deck_z for s in hull.stations], dtype=float)
+    deck = deck.reshape(deck.shape + (1,) * (np.ndim(waterline_z) - 1))
+    above = np.asarray(waterline_z, dtype=float) > deck + hull.tolerance
+    return np.where(above, deck, waterline_z), above
+
+
+def _cell_rows(area: np.ndarray, values: np.ndarray, h: float, capped: np.ndarray | None = None) -> np.ndarray:
     """Per-cell interpolation rows (n, n_lev - 1, 4 + 2 nq) of areas (n, n_lev) and values
     (nq, n, n_lev): Hermite coefficients of the area in the cell's coordinate f in [0, 1] (slope
-    h B), then the linear start values and increments."""
+    h B, 0 at levels ``capped`` at the deck edge), then the linear start values and increments."""
     a0, a1 = area[:, :-1], area[:, 1:]
     bi = QUANTITIES.index("breadth")
-    s0, s1 = h * values[bi, :, :-1], h * values[bi, :, 1:]
+    slope = values[bi] if capped is None else np.where(capped, 0.0, values[bi])
+    s0, s1 = h * slope[:, :-1], h * slope[:, 1:]
     herm = np.stack([a0, s0, 3 * (a1 - a0) - 2 * s0 - s1, 2 * (a0 - a1) + s0 + s1], axis=-1)
     v0 = np.moveaxis(values[:, :, :-1], 0, -1)
     dv = np.moveaxis(values[:, :, 1:] - values[:, :, :-1], 0, -1)
@@ -325,6 +344,9 @@ class DraftTable:
     k: float
     solved: np.ndarray | None = None
     solver: Callable | None = field(default=None, repr=False, compare=False)
+    #: (n_stations, n_levels) True where the level is above the station's deck edge (capped
+    #: there: deck-edge values, no area growth); None = nowhere
+    capped: np.ndarray | None = field(default=None, repr=False, compare=False)
     _cells: np.ndarray = field(init=False, repr=False)
     _ready: np.ndarray = field(init=False, repr=False)
     _base: np.ndarray = field(init=False, repr=False)
@@ -339,7 +361,7 @@ class DraftTable:
         # coordinate f in [0, 1], then the linear start values and increments, so that a
         # lookup is a single row gather (the time loop's hot path).
         n, n_lev = self.area.shape
-        cells = _cell_rows(self.area, self.values, self.step).reshape(n * (n_lev - 1), -1)
+        cells = _cell_rows(self.area, self.values, self.step, self.capped).reshape(n * (n_lev - 1), -1)
         object.__setattr__(self, "_cells", np.ascontiguousarray(cells))
         ready = np.ones((n, n_lev - 1), bool)
         if self.solved is not None:
@@ -390,7 +412,8 @@ class DraftTable:
         cur[grow, 0], cur[grow, 1] = new_lo[grow], new_hi[grow]
         touched = np.unique(st)
         n_cell = n_lev - 1
-        rows = _cell_rows(self.area[touched], self.values[:, touched], self.step)
+        rows = _cell_rows(self.area[touched], self.values[:, touched], self.step,
+                          None if self.capped is None else self.capped[touched])
         cells = self._cells.reshape(-1, n_cell, rows.shape[-1])
         cells[touched] = rows
         cell = np.arange(n_cell)
@@ -451,6 +474,17 @@ class DraftTable:
         nq = len(QUANTITIES)
         vals = c[:, 4 : 4 + nq] + fc[:, None] * c[:, 4 + nq :]
         return self._area(c, f, fc), vals.T
+
+    def lookup_many(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`lookup` of many rows of offsets ``delta`` (n_rows, n_stations) (m) at once (e.g. a
+        whole history): areas (n_rows, n_stations), values (len(QUANTITIES), n_rows, n_stations)."""
+        delta = np.atleast_2d(np.asarray(delta, dtype=float))
+        if self.solved is not None:  # one solve for every level the rows reach
+            self.ensure_range(np.nanmin(delta, axis=0), np.nanmax(delta, axis=0))
+        c, f, fc = self._cell(delta, values=False)
+        nq = len(QUANTITIES)
+        vals = c[..., 4 : 4 + nq] + fc[..., None] * c[..., 4 + nq :]
+        return self._area(c, f, fc), np.moveaxis(vals, -1, 0)
 
     def area_at(self, delta: np.ndarray) -> np.ndarray:
         """Immersed areas only (m^2) at offsets ``delta`` (n_stations,): the Hermite part of :meth:`lookup`."""
@@ -533,8 +567,9 @@ def build_draft_table(
     levels = step * np.arange(j0, j1 + 1, dtype=float)
     n, n_lev = hull.n_stations, len(levels)
     zw0 = np.asarray(hull.waterline_z(), dtype=float)
-    # areas and breadths are exact integrals, cheap: at every level at once
-    zw = zw0[:, None] + levels[None, :]
+    # areas and breadths are exact integrals, cheap: at every level at once; levels above a
+    # station's deck edge are capped there (module docstring)
+    zw, capped = capped_levels(hull, zw0[:, None] + levels[None, :])
     props = [hull.section_integrals(zw[:, jj]) for jj in range(n_lev)]
     area = np.stack([p["area"] for p in props], axis=1)
     values = np.full((len(QUANTITIES), n, n_lev), np.nan)
@@ -547,7 +582,7 @@ def build_draft_table(
 
     solved = np.tile(np.array([0, -1], dtype=np.intp), (n, 1))  # nothing yet
     table = DraftTable(levels=levels, area=area, values=values, omega_e=float(omega_e), k=float(k),
-                       solved=solved, solver=solve)
+                       solved=solved, solver=solve, capped=capped if capped.any() else None)
     calm = -j0  # index of the level 0
     if solve_range is None:
         table.ensure(np.zeros(n, np.intp), np.full(n, n_lev - 1))

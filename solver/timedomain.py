@@ -15,10 +15,16 @@ F_A(t) (Fang et al. 2013 eq. 15) and the total quasi-mean added resistance (its 
 whole encounter periods of the steady state, eq. 16) with sigma = R / (rho g a^2 B^2 / L)
 (F_A as the Gerritsma-Beukelman radiated energy by default; ``added_resistance="pressure"``:
 the longitudinal pressure force on the instantaneous wetted hull, Boese 1970 in the time
-domain, :meth:`solver.timedomain_forces.StripModel.pressure_resistance`); the
+domain, :meth:`solver.timedomain_forces.StripModel.pressure_resistance`;
+``added_resistance="salvesen"``: the paper's eq. 15, Salvesen's 1978 near-field form on the
+instantaneous sections, :meth:`solver.timedomain_forces.StripModel.salvesen_resistance`); the
 0th-3rd harmonics of each history over the last whole periods (Ozdemir & Barlas 2016,
 Ocean Eng. 121, eq. 13-14: X(t) = X0 + sum_n X_n cos(n omega_e t + eps_n)); the relative
-elevation along the hull at the instants of maximum and minimum F_A.
+elevation along the hull at the instants of maximum and minimum F_A; emergence and
+deck-immersion records per strip (``immersion``: smallest instantaneous draft, largest rise of
+the waterline, deck margin, share of periods emerged or with the deck edge under). A waterline
+above a station's deck edge is capped there (:func:`solver.draft_tables.capped_levels`, with a
+warning); a dry strip carries zero coefficients.
 
 The step is shortened, if needed, to a whole number of steps per encounter period so that the
 harmonic analysis works on exact periods.
@@ -41,13 +47,12 @@ import numpy as np
 
 from .draft_tables import DirectSections, build_draft_table, default_section_solver
 from .errors import SolverError
-from .flare import extend_sides
 from .hull import Hull
 from .mass import MassProperties
 from .timedomain_forces import StripBatch, StripModel, WaveCase, linear_relative_elevation, linear_response
 
 __all__ = ["TimeDomainResult", "RunPlan", "simulate", "simulate_many", "harmonics", "build_model", "run_plan",
-           "encounter_frequency"]
+           "encounter_frequency", "ADDED_RESISTANCE"]
 
 Progress = Callable[[float, str], None]
 
@@ -67,6 +72,8 @@ SHORT_WAVE_KH = 1.0
 #: MIN_STEPS_PER_PERIOD steps (:func:`run_plan`)
 STEPS_PER_PERIOD = 30
 MIN_STEPS_PER_PERIOD = 8
+#: definitions of F_A(t) (:func:`simulate`'s ``added_resistance``), the default first
+ADDED_RESISTANCE = ("radiated_energy", "pressure", "salvesen")
 #: the default duration, in encounter periods
 DEFAULT_DURATION_PERIODS = 100
 #: encounter frequencies up to this fraction of the wave frequency are refused (:func:`encounter_frequency`)
@@ -198,6 +205,11 @@ class TimeDomainResult:
     linear : dict
         Frequency-domain solution of the linearised equations (heave, pitch per unit amplitude,
         R_aw per a^2): the small-amplitude check.
+    immersion : dict
+        Emergence and deck-immersion records per strip over the analysed window (lists over
+        ``x``): ``min_draft``, ``max_immersion``, ``freeboard``, ``deck_margin`` (m),
+        ``emerged_periods``, ``deck_immersed_periods`` (fractions of the analysed periods), see
+        :func:`_immersion`.
     warnings : list of str
     """
 
@@ -219,6 +231,7 @@ class TimeDomainResult:
     analysis_start: float
     amplitude: float
     linear: dict
+    immersion: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
     diagnostics: dict = field(default_factory=dict)
 
@@ -256,6 +269,7 @@ class TimeDomainResult:
             "elevation_at_max_added_resistance": [float(v) for v in self.elevation_at_max_fa],
             "elevation_at_min_added_resistance": [float(v) for v in self.elevation_at_min_fa],
             "linear": {k: float(v) for k, v in self.linear.items()},
+            "immersion": {k: list(v) for k, v in self.immersion.items()},
             "warnings": list(self.warnings),
         }
         if strips:
@@ -312,11 +326,8 @@ def build_model(
     wave = WaveCase(amplitude=float(amplitude), omega=float(omega), heading_deg=float(heading_deg), speed=float(speed), g=float(g))
     solver_fn = section_solver or default_section_solver(rho=rho, g=g, method=method, n_panels=n_panels,
                                                          cache=section_cache)
-    # offsets that stop below the highest waterline the run may see: continue the sides
-    # vertically, so that the table and direct recomputation see the same geometry
-    top = float(np.max(np.asarray(hull.waterline_z(), dtype=float))) + table_range * amplitude
-    if min(s.deck_z for s in hull.stations) < top:
-        hull = extend_sides(hull, top)
+    # a waterline above a station's deck edge is capped there, by the tables and by direct
+    # recomputation alike (solver.draft_tables.capped_levels; _finish warns)
     if coefficients == "direct":
         sections = DirectSections(hull, wave.omega_e, wave.k, solver_fn)
     elif coefficients == "table":
@@ -428,13 +439,17 @@ def simulate(
         Reuses 2D section solutions between runs.
     model : StripModel, optional
         A prebuilt model (reuses its tables).
-    added_resistance : {"radiated_energy", "pressure"}
+    added_resistance : {"radiated_energy", "pressure", "salvesen"}
         F_A(t) as the Gerritsma & Beukelman radiated energy with the instantaneous sectional
         damping and squared relative velocity (default, :meth:`StripModel.added_resistance`), or
         as the instantaneous longitudinal pressure force on the wetted hull, waterline pressure
         integrated in strip form plus the pitch-turned vertical force, minus its calm-water value
         (:meth:`StripModel.pressure_resistance`; Boese 1970 in the time domain, Faltinsen 1990
-        ch. 5). The quasi-mean is the mean of F_A over the analysed whole periods either way.
+        ch. 5), or as the paper's eq. 15, Salvesen's (1978) near-field formula with the exciting
+        forces, damping and drafts of the instantaneous wetted sections and the heave and pitch
+        amplitudes of the encounter period centred on each instant
+        (:meth:`StripModel.salvesen_resistance`). The quasi-mean is the mean of F_A over the
+        analysed whole periods in every case.
     motions : {"coupled", "linear"}
         "coupled" (default): heave and pitch integrated with the instantaneous strip forces.
         "linear": heave and pitch of the calm-water (linear STF) equations, and F_A(t) evaluated
@@ -585,8 +600,9 @@ def _prepare(
     ):
         if not ok:
             raise SolverError(f"/analysis/options/{key}", f"{what} (got {value})")
-    if added_resistance not in ("radiated_energy", "pressure"):
-        raise SolverError("/analysis/options/added_resistance", "added_resistance must be 'radiated_energy' or 'pressure'")
+    if added_resistance not in ADDED_RESISTANCE:
+        raise SolverError("/analysis/options/added_resistance",
+                          "added_resistance must be one of " + ", ".join(f"'{m}'" for m in ADDED_RESISTANCE))
     if motions not in ("coupled", "linear"):
         raise SolverError("/analysis/options/motions", "motions must be 'coupled' or 'linear'")
     if model is None:
@@ -739,6 +755,8 @@ def _finish(run: _Run, hist: dict) -> TimeDomainResult:
     states, delta = hist["states"], hist["delta"]
     if run.added_resistance == "pressure":
         fa, fa_parts = model.pressure_resistance(delta, states, t_hist, ramp, parts=True)
+    elif run.added_resistance == "salvesen":
+        fa, fa_parts = model.salvesen_resistance(delta, states, t_hist, per_period, parts=True)
     else:
         fa = model.added_resistance(hist["a33"], hist["b33"], hist["v_rel"], hist["x_rel"])
         fa_parts = {}
@@ -768,14 +786,19 @@ def _finish(run: _Run, hist: dict) -> TimeDomainResult:
     fa_w = fa[win]
     i_max, i_min = start + int(np.argmax(fa_w)), start + int(np.argmin(fa_w))
 
-    deck = np.array([s.deck_z for s in hull.stations])  # the given offsets, before any extension
+    immersion = _immersion(model.hull, model.x, delta, start, per_period)
+    deck = np.array([s.deck_z for s in model.hull.stations])
     wl_inst = zw[None, :] + delta
-    if np.any(wl_inst > deck[None, :] + 1e-9):
-        warnings.append("the relative wave elevation rose above the given offsets (deck edge) at some strips: "
-                        "the sides were continued vertically (green water on deck is not modelled)")
+    over = np.any(wl_inst > deck[None, :] + model.hull.tolerance, axis=0)
+    if np.any(over):
+        warnings.append(f"the relative wave elevation rose above the deck edge at {int(over.sum())} strips (x = "
+                        f"{model.x[over].min():.4g}-{model.x[over].max():.4g} m from the AP): their immersion was "
+                        "capped at the deck edge (water on the deck adds no buoyancy or added mass here; green "
+                        "water on deck is not modelled)")
     wet0 = zw > keel
     if np.any(wl_inst[:, wet0] < keel[None, wet0]):
-        warnings.append("some strips emerged from the water (keel above the local waterline): slamming is not modelled")
+        warnings.append("some strips emerged from the water (keel above the local waterline): their section "
+                        "coefficients are zero while dry; slamming is not modelled")
     if run.nonlinear and model.sections.out_of_range(delta[start:]):
         warnings.append("the relative elevation left the draft table (coefficients held at the table ends): "
                         "increase table_range")
@@ -791,10 +814,41 @@ def _finish(run: _Run, hist: dict) -> TimeDomainResult:
         quasi_mean_added_resistance=qm, sigma_quasi_mean=qm / norm,
         elevation_at_max_fa=delta[i_max].copy(), elevation_at_min_fa=delta[i_min].copy(),
         omega_e=we, dt=h, analysis_start=float(t_hist[start]), amplitude=float(amplitude), linear=linear,
+        immersion=immersion,
         warnings=warnings, diagnostics={"steps": n_steps, "steps_per_period": per_period, "analysed_periods": n_per,
-                     # quasi-means of the parts of the pressure F_A (N): waterline, froude_krylov, rotation
+                     # quasi-means of the parts of the pressure F_A (N): waterline, froude_krylov,
+                     # rotation; of the Salvesen F_A: motion, diffraction
                      "added_resistance_parts": {k: float(np.mean(v[win][:-1])) for k, v in fa_parts.items()}},
     )
+
+
+def _immersion(hull: Hull, x: np.ndarray, delta: np.ndarray, start: int, per_period: int) -> dict:
+    """Emergence and deck-immersion records per strip over the analysed window (steps ``start``
+    to the end, whole periods of ``per_period`` steps): ``x`` (m from the AP), ``calm_draft``
+    (m), ``min_draft`` (m: the smallest instantaneous local draft, negative when the keel rose
+    above the local waterline by that much), ``max_immersion`` (m: the highest rise of the
+    local waterline above its calm level), ``freeboard`` (m: calm waterline to deck edge),
+    ``deck_margin`` (m: freeboard - max_immersion, negative when the deck edge went under),
+    ``emerged_periods`` and ``deck_immersed_periods`` (fraction of the analysed encounter periods
+    in which the strip emerged, or its deck edge was immersed, at least once)."""
+    zw = np.asarray(hull.waterline_z(), dtype=float)
+    keel = np.array([s.keel_z for s in hull.stations])
+    deck = np.array([s.deck_z for s in hull.stations])
+    window = delta[start:-1] if len(delta) - 1 > start else delta[start:]
+    n_per = max(1, len(window) // max(1, per_period))
+    per = window[: n_per * per_period].reshape(n_per, -1, window.shape[-1]) if len(window) >= per_period else window[None]
+    draft = (zw - keel)[None, None, :] + per
+    wet0 = zw > keel
+    emerged = (draft <= 0.0).any(axis=1) & wet0[None, :]
+    immersed = (per > (deck - zw)[None, None, :] + hull.tolerance).any(axis=1)
+    def lst(v: np.ndarray) -> list[float]:
+        return [float(u) for u in v]
+    return {
+        "x": lst(x), "calm_draft": lst(zw - keel), "min_draft": lst(draft.min(axis=(0, 1))),
+        "max_immersion": lst(per.max(axis=(0, 1))), "freeboard": lst(deck - zw),
+        "deck_margin": lst(deck - zw - per.max(axis=(0, 1))),
+        "emerged_periods": lst(emerged.mean(axis=0)), "deck_immersed_periods": lst(immersed.mean(axis=0)),
+    }
 
 
 def _ramp(t: np.ndarray, t_ramp) -> np.ndarray:
@@ -843,6 +897,9 @@ class _CalmHydrodynamics:
     def lookup(self, delta):
         return self._sections.area_at(delta), self._vals
 
+    def lookup_many(self, delta):
+        return self._sections.area_at(delta), np.broadcast_to(self._vals[:, None, :], (len(self._vals),) + delta.shape)
+
     def area_at(self, delta):
         return self._sections.area_at(delta)
 
@@ -872,6 +929,10 @@ class _CalmSections:
 
     def area_at(self, delta):
         return self._calm["area"] + self._calm["breadth"] * delta
+
+    def lookup_many(self, delta):
+        vals = self.lookup(delta[0])[1]
+        return self.area_at(delta), np.broadcast_to(vals[:, None, :], (len(vals),) + delta.shape)
 
     def lookup_pair(self, delta, delta_area):
         return self.area_at(delta_area), self.lookup(delta)[1]

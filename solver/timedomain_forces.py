@@ -36,9 +36,11 @@ Per strip, with D/Dt = d/dt - U d/dx (ship frame, water moving aft):
   1972 radiated-energy formula on the instantaneous wetted hull):
   F_A(t) = -(k cos beta / (2 omega_e)) int (b33 - U d a33/dx) |V_z|^2 dx with the instantaneous
   squared amplitude |V_z|^2 = V_rel^2 + omega_e^2 X_rel^2; in the linear steady state it is the
-  constant R_aw of the frequency domain. Alternative (``added_resistance="pressure"`` of
-  :func:`solver.timedomain.simulate`): the instantaneous longitudinal pressure force on the
-  wetted hull (:meth:`StripModel.pressure_resistance`).
+  constant R_aw of the frequency domain. Alternatives (``added_resistance`` of
+  :func:`solver.timedomain.simulate`): ``"pressure"``, the instantaneous longitudinal pressure
+  force on the wetted hull (:meth:`StripModel.pressure_resistance`); ``"salvesen"``, the paper's
+  own eq. 15, Salvesen's (1978) near-field form with the potentials of the instantaneous wetted
+  sections (:meth:`StripModel.salvesen_resistance`).
 
 In the small-amplitude limit these are exactly the linear STF equations at omega_e, which
 :func:`linear_response` solves in the frequency domain (the check of the time integration).
@@ -67,6 +69,7 @@ __all__ = [
     "linear_response",
     "linear_relative_elevation",
     "longitudinal_fk_pitch_moment",
+    "running_first_harmonic",
 ]
 
 _I_A33, _I_B33, _I_S, _I_DR, _I_DI = (QUANTITIES.index(q) for q in ("a33", "b33", "smith", "diff_re", "diff_im"))
@@ -110,6 +113,40 @@ class WaveCase:
     def omega_e(self) -> float:
         """Encounter frequency omega - k U cos beta (rad/s)."""
         return self.omega - self.k * self.speed * self.cos_beta
+
+
+def running_first_harmonic(t: np.ndarray, y: np.ndarray, omega_e: float, per_period: int) -> np.ndarray:
+    """Complex first-harmonic amplitude of a history at every instant (e^{i omega_e t} convention).
+
+    Y(t_i) = (2 / N) sum_j y_j e^{-i omega_e t_j} over the N = ``per_period`` samples of the
+    encounter period centred on t_i (t_i - T/2 .. t_i + T/2; at the ends of the record the first
+    or last whole period), so that y ~ Re[Y e^{i omega_e t}] over that period: the motion
+    amplitude "at an instant" of the time-domain Salvesen F_A(t) (:meth:`StripModel.salvesen_resistance`).
+    The rectangle rule over one whole period is exact for harmonics below N (the same projection
+    as :func:`solver.timedomain.harmonics`), so a steady harmonic gives its amplitude exactly.
+
+    Parameters
+    ----------
+    t : ndarray (n_t,)
+        Uniform times (s), step T_e / ``per_period``.
+    y : ndarray (n_t,)
+    omega_e : float
+        Encounter frequency (rad/s).
+    per_period : int
+        Samples per encounter period.
+
+    Returns
+    -------
+    ndarray complex (n_t,)
+        In the units of ``y``; all of the first whole period's value if the record is shorter.
+    """
+    n, m = len(t), int(per_period)
+    p = np.asarray(y, dtype=float) * np.exp(-1j * omega_e * np.asarray(t, dtype=float))
+    if n <= m:
+        return np.full(n, 2.0 * np.mean(p))
+    cs = np.concatenate([[0.0], np.cumsum(p)])
+    start = np.clip(np.arange(n) - m // 2, 0, n - m)
+    return 2.0 * (cs[start + m] - cs[start]) / m
 
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(6)  # per contour segment, on [-1, 1]
@@ -350,6 +387,74 @@ class StripModel:
         v2 = v_rel**2 + (wv.omega_e * x_rel) ** 2
         return -(wv.k * wv.cos_beta / (2.0 * wv.omega_e)) * ((b_star * v2) @ self.w)
 
+
+    def section_history(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Immersed areas (n_t, n) (m^2) and :data:`QUANTITIES` (nq, n_t, n) of the coefficient
+        source at waterline offsets ``delta`` (n_t, n_strips) (m): the instantaneous wetted
+        sections along a history (tables: one vectorised lookup; other sources row by row)."""
+        delta = np.atleast_2d(np.asarray(delta, dtype=float))
+        many = getattr(self.sections, "lookup_many", None)
+        if many is not None:
+            return many(delta)
+        rows = [self.sections.lookup(row) for row in delta]
+        return np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows], axis=1)
+
+    def salvesen_resistance(self, delta: np.ndarray, states: np.ndarray, t: np.ndarray, per_period: int,
+                            *, parts: bool = False):
+        """Time-varying mean added resistance F_A(t) (N) in Salvesen's (1978) near-field form, on
+        the instantaneous wetted sections (Fang, Lee & Huang 2013 eq. 15; Fang 1991).
+
+        The frequency-domain formula of :func:`solver.resistance.salvesen.salvesen`,
+        R = -(k cos b / 2) a^2 sum_{j=3,5} Im(conj(eta_j) F_j) + R_7,
+        R_7 = -(k cos b / (2 omega_e)) omega^2 a^2 int b33 e^{-2 k d} dx,
+        with every section quantity taken at the strip's instantaneous waterline (``delta``):
+        - F_3(t), F_5(t): the exciting force and moment per unit wave amplitude of the
+          instantaneous sections, Froude-Krylov rho g B S zeta_hat (the incident potential over the
+          wetted contour) plus diffraction D w_hat (STF eq. 37-38 by Green's theorem: the heave
+          radiation potential against the incident one), F_5 with -x_c, STF's speed term
+          -(U / i omega_e) D w_hat and the longitudinal Froude-Krylov pitch moment, exactly as in
+          :func:`linear_response`;
+        - R_7(t): the diffraction part, with the instantaneous damping b33 and mean draft d = A / B;
+        - eta_3(t), eta_5(t): the complex heave and pitch amplitudes per unit wave amplitude at the
+          instant, the first harmonic of the motion over the encounter period centred on it
+          (:func:`running_first_harmonic`; the paper does not say how it forms them).
+        In the linear steady state every factor is constant and F_A is the frequency-domain
+        Salvesen R_aw of the same strip model. Positive = resistance.
+
+        Parameters
+        ----------
+        delta, states : ndarray (n_t, n_strips), (n_t, 4)
+            Relative wave elevation at the strips (m) and the (z, theta, dz/dt, dtheta/dt)
+            histories, as for :meth:`pressure_resistance`.
+        t : ndarray (n_t,)
+            Uniform times (s).
+        per_period : int
+            Steps per encounter period.
+        parts : bool
+            Also return the parts ``motion`` and ``diffraction`` (N).
+        """
+        wv = self.wave
+        a, we, U = wv.amplitude, wv.omega_e, wv.speed
+        area, vals = self.section_history(delta)
+        q = {name: vals[i] for i, name in enumerate(QUANTITIES)}
+        zhat = np.exp(-1j * self._kx)  # unit incident wave, crest at G
+        what = 1j * wv.omega * zhat
+        dw = (q["diff_re"] + 1j * q["diff_im"]) * what
+        f = self._rho_g * q["breadth"] * q["smith"] * zhat + dw
+        f3 = f @ self.w
+        f5 = -((f * self.xc) @ self.w) - U * (dw @ self.w) / (1j * we) + self.fk_moment
+        eta3 = running_first_harmonic(t, states[:, 0], we, per_period) / a
+        eta5 = running_first_harmonic(t, states[:, 1], we, per_period) / a
+        scale = -0.5 * wv.k * wv.cos_beta * a * a
+        motion = scale * np.imag(np.conj(eta3) * f3 + np.conj(eta5) * f5)
+        breadth = q["breadth"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            mean_draft = np.where(breadth > 0.0, area / np.where(breadth > 0.0, breadth, 1.0), 0.0)
+        r7 = scale / we * wv.omega**2 * ((q["b33"] * np.exp(-2.0 * wv.k * mean_draft)) @ self.w)
+        out = motion + r7
+        if parts:
+            return out, {"motion": motion, "diffraction": r7}
+        return out
 
     def pressure_resistance(self, delta: np.ndarray, states: np.ndarray, t: np.ndarray, ramp: np.ndarray,
                             *, parts: bool = False):

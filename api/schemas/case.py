@@ -311,10 +311,12 @@ class _SimulateOptions(OptionsIn):
     table_range: Finite | None = Field(
         6.0, gt=0, le=1000, description="the draft table covers waterline offsets of +- table_range x the "
         "wave amplitude (-), limited by the keel below")
-    added_resistance: Literal["radiated_energy", "pressure"] | None = Field(
+    added_resistance: Literal["radiated_energy", "pressure", "salvesen"] | None = Field(
         "radiated_energy", description="F_A(t): Gerritsma-Beukelman radiated energy with the instantaneous "
-        "sectional damping ('radiated_energy') or the longitudinal pressure force on the instantaneous wetted "
-        "hull ('pressure', Boese 1970 / Faltinsen 1990 ch. 5)")
+        "sectional damping ('radiated_energy'), the longitudinal pressure force on the instantaneous wetted "
+        "hull ('pressure', Boese 1970 / Faltinsen 1990 ch. 5), or Salvesen's (1978) near-field formula with the "
+        "exciting forces, damping and drafts of the instantaneous wetted sections and the heave and pitch "
+        "amplitudes of the encounter period centred on each instant ('salvesen', Fang et al. 2013 eq. 15)")
     motions: Literal["coupled", "linear"] | None = Field(
         "coupled", description="heave and pitch from the instantaneous strip forces ('coupled') or from the "
         "calm-water equations with F_A(t) on the instantaneous wetted hull along them ('linear')")

@@ -14,6 +14,14 @@ excitation. The old record is reproduced to round-off with that term switched of
 case heave X1 -1.3..-1.7 %, pitch X1 -1.9..-2.1 %, phases within 0.3 deg, quasi-mean and max
 F_A -3.4..-4.0 %.
 
+Re-recorded a second time for an intended physics change (issue 14): a waterline above a
+station's deck edge is capped there (no buoyancy or added mass above the deck; before, the
+sides were continued vertically). At a = 2 m the S175's bow deck edge goes under every cycle
+(by up to 3.5 m at the FP), so the capped record differs: heave X1 +0.7..+1.6 %, its phase
+-2.0..-5.6 deg, pitch X1 -0.8..-1.9 %, quasi-mean and max F_A +0.5..+2.5 % (the linear case
+is unchanged to round-off). With the sides continued vertically to 30 m (nothing capped) the
+previous record is reproduced to 7e-16.
+
 Case: S175 (shared/validation), sides continued to the 15.4 m deck with their top slope,
 Fn 0.25, head waves, lambda/L = 1.1, a = 2 m, 20 encounter periods, default draft table.
 """
@@ -35,18 +43,18 @@ REL = 1e-6
 
 # (flare change deg, simulate options) -> heave X1 (m), eps1 (deg), pitch X1 (rad), eps1 (deg),
 # quasi-mean F_A (N), max F_A (N): recorded before the optimisation, re-recorded with the
-# longitudinal Froude-Krylov pitch moment (module docstring)
+# longitudinal Froude-Krylov pitch moment and again with the deck-edge cap (module docstring)
 REFERENCE = {
-    "original": (0.0, {}, (2.44818601513892, -61.40300227603667, 0.06736038717680928, -168.35239444586415,
-                           1898286.2691854697, 2181504.0675588716)),
-    "flare+10": (10.0, {}, (2.268375349793643, -59.27549723688772, 0.06511205385021797, -165.096079589955,
-                            1834957.6976676807, 2371314.554515875)),
+    "original": (0.0, {}, (2.4766273320846657, -65.84229270779822, 0.06620054484496499, -171.1686675634468,
+                           1931192.3779618412, 2214611.8153527193)),
+    "flare+10": (10.0, {}, (2.303220822180655, -62.987572791387926, 0.06438973218440207, -167.4597399703399,
+                            1880579.9246092897, 2425555.7891721083)),
     "calm hydrodynamics": (0.0, {"hydrodynamics": "calm"},
-                           (2.584687346380335, -57.45873193814508, 0.06985507031387773, -166.9370051129948,
-                            1833994.2948721943, 1948808.4345846656)),
+                           (2.6261439746042314, -63.04533166366357, 0.06850895212627904, -170.86471688257842,
+                            1871115.5892430106, 1958563.129485678)),
     "momentum slamming": (0.0, {"momentum_slamming": True},
-                          (2.1943754946671916, -60.45886055767166, 0.06028984790169638, -168.2121938535898,
-                           1523386.062580127, 1715159.4656641288)),
+                          (2.2094304360953623, -62.445095919029804, 0.05983733268749971, -169.48312963522673,
+                           1541599.1278938747, 1748305.4760574822)),
     "linear": (0.0, {"nonlinear": False},
                (2.671673192796662, -65.65445200094719, 0.06759817938701086, -172.35373513840662,
                 1887203.9172650184, 1887329.0026185282)),
