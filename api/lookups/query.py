@@ -152,7 +152,9 @@ def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
         raise _invalid(f"/{field}/{exc.index}", f"{exc}; send \"extrapolate\": \"clamp\" for the nearest grid "
                        "value") from None
     r_aw = p.hs ** 2 * per_hs2
-    defined = decoded.defined[method](p.speed, p.heading_deg, p.tp, clamp=True) >= 1.0 - 1e-9
+    mask = decoded.defined[method]
+    defined = (np.ones(r_aw.shape, dtype=bool) if mask.values.all()  # the usual case: no interpolation needed
+               else mask(p.speed, p.heading_deg, p.tp, clamp=True) >= 1.0 - 1e-9)
     out: dict[str, Any] = {"table_id": table_id, "method": method, "n": int(r_aw.size),
                            "r_aw": _json(r_aw, defined)}
     calm = decoded.calm_water
