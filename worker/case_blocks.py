@@ -40,9 +40,11 @@ _HEADINGS = re.compile(r"(headings )([-\d.e+]+(?:, [-\d.e+]+)*)( deg)")
 
 
 def heading_blocks(headings_deg: Sequence[float], cases_per_heading: int,
-                   block_cases: int = BLOCK_CASES) -> list[np.ndarray]:
-    """Indices of the headings of each block, at most ``block_cases`` cases each (at least one
-    heading), increasing within a block; headings with equal sin(beta) in the same block."""
+                   block_cases: int | None = None) -> list[np.ndarray]:
+    """Indices of the headings of each block, at most ``block_cases`` cases each (default
+    :data:`BLOCK_CASES`; at least one heading), increasing within a block; headings with equal
+    sin(beta) in the same block."""
+    block_cases = BLOCK_CASES if block_cases is None else block_cases
     headings = np.asarray(headings_deg, dtype=float)
     n_h = headings.size
     if n_h * cases_per_heading <= block_cases:

@@ -57,3 +57,53 @@ def test_boese_in_row_blocks_equals_one_block(with_roll):
     for a, b in zip(blocked, whole):
         assert a.shape == (n_s, n_h, n_w)
         close(a, b)
+
+
+def _wigley_case(roll_damping: dict) -> dict:
+    from solver.generators import wigley
+    from solver.hull import hull_to_dict
+
+    return {
+        "hull": hull_to_dict(wigley("journee_III", n_stations=11)),
+        "mass": {"lcg": 1.5, "vcg": 0.12, "kxx": 0.12, "kyy": 0.75, "kzz": 0.75},
+        "environment": {"rho": 1000.0, "g": 9.81},
+        "conditions": {"speeds": [0.0, 0.6, 1.2], "headings_deg": [0, 30, 60, 90, 120, 150, 180],
+                       "wavelength_ratios": [0.4, 0.7, 1.0, 1.4, 2.0, 3.0]},
+        "analysis": {"kind": "frequency_domain", "options": {"roll_damping": roll_damping}},
+        "sea_states": [{"name": "jonswap", "spectrum": "jonswap", "hs": 0.05, "tp": 1.4, "gamma": 3.3,
+                        "heading_deg": 150}],
+    }
+
+
+def _members(document: dict, prefix: str = "") -> dict[str, np.ndarray]:
+    out = {}
+    for name, value in document.items():
+        if isinstance(value, dict):
+            out.update(_members(value, f"{prefix}{name}."))
+        elif isinstance(value, np.ndarray) and value.dtype != bool:
+            out[prefix + name] = value
+    return out
+
+
+@pytest.mark.parametrize("roll_damping, rtol", [
+    ({"method": "fraction", "fraction": 0.05}, RTOL),  # roll damping independent of amplitude: the same numbers
+    ({"method": "ikeda"}, 1e-5),  # the roll fixed point stops at 1e-6 over the cases of its own block
+])
+def test_blocks_of_headings_give_the_result_of_one_call(monkeypatch, roll_damping, rtol):
+    from worker import case_blocks
+    from worker.pipeline import run_case_arrays
+
+    case = _wigley_case(roll_damping)
+    one = run_case_arrays(case)
+    monkeypatch.setattr(case_blocks, "BLOCK_CASES", 3 * 6 * 2)  # two headings (one sin(beta) pair) a block
+    assert len(case_blocks.heading_blocks(case["conditions"]["headings_deg"], 3 * 6)) == 4
+    blocked = run_case_arrays(case)
+    a, b = _members(blocked), _members(one)
+    assert a.keys() == b.keys() and "raos.heave.amplitude" in a and "added_resistance.methods.boese.raw_per_zeta2" in a
+    for name in b:
+        scale = max(np.abs(b[name]).max(), 1e-300)
+        assert np.abs(a[name] - b[name]).max() <= rtol * scale + 1e-12 * (name.endswith("phase_deg")), name
+    assert sorted(blocked["warnings"]) == sorted(one["warnings"])
+    assert blocked["provenance"]["methods"] == one["provenance"]["methods"]
+    assert blocked["sea_states"][0]["motions"]["heave"]["significant"] == pytest.approx(
+        one["sea_states"][0]["motions"]["heave"]["significant"], rel=rtol)
