@@ -6,7 +6,9 @@ PostgreSQL database (``seakeep_bench_<random>``, dropped at the end) and its own
 (db 14, deleted at the end), so the figures are the API's own time: routing, validation,
 authentication, the database round trips and the enqueue, without a network or a second
 process. Each POST is a distinct case (the tiny Wigley case of ``benchmarks/load.py``), so none
-is answered by the reuse of an identical job. ``--keyed`` sends each POST with an
+is answered by the reuse of an identical job; the hull's numbers are the same in each (a geometry
+that passed the check is remembered, ``api.hulls.service.require_valid_geometry``) unless
+``--distinct-hulls`` varies the draft (every POST then runs the check). ``--keyed`` sends each POST with an
 ``Idempotency-Key``. ``--profile`` prints where the time goes (cProfile, cumulative, of ``--n``
 POSTs): for it the sync routes and dependencies run inline in the event loop's thread instead of
 anyio's thread pool, so that one profiler sees the whole request.
@@ -128,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--n", type=int, default=200, help="POSTs timed (default %(default)s)")
     parser.add_argument("--case", help="a case file instead of the tiny Wigley case (its hull name is varied)")
     parser.add_argument("--keyed", action="store_true", help="send each POST with an Idempotency-Key")
+    parser.add_argument("--distinct-hulls", action="store_true",
+                        help="vary the draft too, so that every geometry is checked (the cold path)")
     parser.add_argument("--profile", action="store_true", help="cProfile the POSTs, print the top functions")
     parser.add_argument("--sort", default="cumulative", help="profile order: cumulative or tottime")
     parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
@@ -155,9 +159,11 @@ def main(argv: list[str] | None = None) -> int:
         base_case = json.loads(Path(args.case).read_text()) if args.case else None
 
         def case(i: int) -> dict:
-            if base_case is None:
-                return tiny_wigley(f"latency-{i}")
-            return {**base_case, "hull": {**base_case["hull"], "name": f"latency-{i}"}}
+            doc = tiny_wigley(f"latency-{i}") if base_case is None else {
+                **base_case, "hull": {**base_case["hull"], "name": f"latency-{i}"}}
+            if args.distinct_hulls:  # another draft: a geometry the submission check has not seen
+                doc["hull"]["draft"] = doc["hull"]["draft"] * (1 + 1e-6 * (i + 20))
+            return doc
 
         bodies = [case(i) for i in range(args.n)]
         profiler = cProfile.Profile() if args.profile else None

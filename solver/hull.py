@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -565,47 +565,53 @@ def build_hull(
 def _check_station(i: int, s: Station, pointer: str, tol: float, warnings: list[str]) -> Station:
     """Check one station; return it with round-off repaired (y >= -tol clipped to 0, z
     decreasing by at most tol made non-decreasing) and its keel points put in order."""
-    sp = join_pointer(pointer, "stations", i)
-    where = f"station {i} (x = {_fmt(s.x)} m)" if math.isfinite(s.x) else f"station {i}"
+    # pointers and words are made only for a message: formatting them for every station ahead
+    # of time was a quarter of the submission check of a valid hull (~25 us a station)
+    def sp(*tokens: str | int) -> str:
+        return join_pointer(pointer, "stations", i, *tokens)
+
+    def where() -> str:
+        return f"station {i} (x = {_fmt(s.x)} m)" if math.isfinite(s.x) else f"station {i}"
+
     if not math.isfinite(s.x):
-        raise HullError(join_pointer(sp, "x"), f"station {i}: x must be a finite number (got {s.x})")
+        raise HullError(sp("x"), f"station {i}: x must be a finite number (got {s.x})")
     n = len(s.z)
     if n < 3:
         raise HullError(
-            join_pointer(sp, "offsets"),
-            f"{where} has {n} offset point{'s' if n != 1 else ''}: at least 3 [y, z] points "
+            sp("offsets"),
+            f"{where()} has {n} offset point{'s' if n != 1 else ''}: at least 3 [y, z] points "
             "from keel to deck are needed",
         )
     finite = np.isfinite(s.y) & np.isfinite(s.z)
     if not finite.all():
         j = int(np.flatnonzero(~finite)[0])
         raise HullError(
-            join_pointer(sp, "offsets", j),
-            f"{where}: point {j} must have finite half-breadth and height (got y = {s.y[j]}, z = {s.z[j]})",
+            sp("offsets", j),
+            f"{where()}: point {j} must have finite half-breadth and height (got y = {s.y[j]}, z = {s.z[j]})",
         )
     neg = s.y < -tol
     if neg.any():
         j = int(np.flatnonzero(neg)[0])
         raise HullError(
-            join_pointer(sp, "offsets", j),
-            f"{where}: half-breadth must not be negative (point {j} y = {_fmt(s.y[j])} m); "
+            sp("offsets", j),
+            f"{where()}: half-breadth must not be negative (point {j} y = {_fmt(s.y[j])} m); "
             "give the port half contour, y >= 0",
         )
     dec = np.diff(s.z) < -tol
     if dec.any():
         j = int(np.flatnonzero(dec)[0]) + 1
         raise HullError(
-            join_pointer(sp, "offsets", j),
-            f"{where}: z must not decrease from keel to deck (point {j} z = {_fmt(s.z[j])} m "
+            sp("offsets", j),
+            f"{where()}: z must not decrease from keel to deck (point {j} z = {_fmt(s.z[j])} m "
             f"is below point {j - 1} z = {_fmt(s.z[j - 1])} m)",
         )
     y, z = np.maximum(s.y, 0.0), np.maximum.accumulate(s.z)
-    _check_folds(y, z, tol, join_pointer(sp, "offsets"), where)
+    _check_folds(y, z, tol, lambda: sp("offsets"), where)
     keel = np.flatnonzero(z <= z[0] + tol)[-1] + 1   # the points at the keel height
     order = np.argsort(y[:keel], kind="stable")
     if np.any(order != np.arange(keel)):
         warnings.append(
-            f"{where}: the keel points at z = {_fmt(z[0])} m were listed outboard-then-inboard "
+            f"{where()}: the keel points at z = {_fmt(z[0])} m were listed outboard-then-inboard "
             "(as a deck-to-keel listing sorted by height gives), a contour folded back along the "
             "bottom: put in order from the centreline outboard"
         )
@@ -616,7 +622,8 @@ def _check_station(i: int, s: Station, pointer: str, tol: float, warnings: list[
     return Station(s.x, y, z)
 
 
-def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: str, where: str) -> None:
+def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: Callable[[], str],
+                 where: Callable[[], str]) -> None:
     """Refuse a contour that doubles back on itself along a horizontal run of points.
 
     With z non-decreasing, two segments can only overlap or cross where several consecutive
@@ -624,6 +631,7 @@ def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: str, where: 
     outboard or inboard. A run that turns back (out then in, or in then out) lays the contour
     over itself: a folded, self-intersecting section with no inside. The run at the keel
     height is put in order by :func:`_check_station` instead (it starts at the centreline).
+    ``pointer`` and ``where`` give the offsets' pointer and the station's words, for a message.
     """
     n = len(z)
     j = int(np.flatnonzero(z <= z[0] + tol)[-1]) + 1   # skip the keel run
@@ -640,8 +648,8 @@ def _check_folds(y: np.ndarray, z: np.ndarray, tol: float, pointer: str, where: 
         if back.size:
             turn = j + int(back[0]) + 1
             raise HullError(
-                join_pointer(pointer, turn),
-                f"{where}: the contour folds back on itself at z = {_fmt(z[j])} m: point {turn} "
+                join_pointer(pointer(), turn),
+                f"{where()}: the contour folds back on itself at z = {_fmt(z[j])} m: point {turn} "
                 f"(y = {_fmt(y[turn])} m) turns back {'inboard' if signs[0] > 0 else 'outboard'} along the "
                 f"horizontal run of points {j}..{k}, over the contour already drawn (a self-intersecting "
                 "section). List the offsets in order along the girth from keel to deck",
