@@ -14,9 +14,16 @@ top slope), head waves, Fn 0.25, lambda/L = 1.1 (the peak of the added resistanc
    calm-water equations, F_A(t) on the instantaneous wetted hull), so that the flare changes
    the resistance but not the motions.
 
-Run: ``OPENBLAS_NUM_THREADS=1 taskset -c 0 .venv/bin/python benchmarks/timedomain.py [pressure]``
-(``pressure``: F_A(t) by pressure integration, ``added_resistance="pressure"``; default the
-radiated energy)
+5. (``fang2013``) the seed paper's own ship (examples/fang2013.py: generated from its
+   particulars), 22.22 kn, head seas: its form against the particulars; frequency- and
+   time-domain heave/a and pitch/(ak) against its Tables 2-3; the flare study at 0.478 rad/s
+   (a = 0.6, 1.0, 1.4 m; flares -5 ... 15 deg) with each F_A(t) definition x each motion mode
+   beside its Table 5; the paper's full grid (3 frequencies x 3 amplitudes x 7 hulls = 63 runs)
+   on one core, with the wall time per run.
+
+Run: ``OPENBLAS_NUM_THREADS=1 taskset -c 0 .venv/bin/python benchmarks/timedomain.py [pressure|salvesen|fang2013]``
+(``pressure``, ``salvesen``: F_A(t) by that definition, ``added_resistance=...``; default the
+radiated energy; ``fang2013``: section 5 only)
 (SEAKEEP_VALIDATION_DIR if the reference data are not in ../shared/validation): the issue's
 target (one run < 2 s) is for ONE core. Prints wall and CPU time per phase with the machine
 load and the cores/threads the process may use (CPU time is the figure other load inflates
@@ -137,5 +144,125 @@ def main(added_resistance: str = "radiated_energy") -> None:
     _print_amplitude_table(held, amps)
 
 
+def _sensitivity(fang, case: dict) -> None:
+    """Why the likeness sits below the paper: heave/a and pitch/(ak) of the linear strip model at
+    the paper's frequencies with one thing changed at a time (measured, not fitted)."""
+    from solver.generators import parametric_hull
+    from solver.hydrostatics import hydrostatics
+    from solver.timedomain import build_model
+    from solver.timedomain_forces import LINEAR_TERMS, linear_response
+
+    p, base_mass = case["particulars"], case["mass"]
+    lpp, beam, depth, draft = (float(p[k]) for k in ("lpp", "beam", "depth", "draft"))
+    cb, cp = float(p["cb"]), float(p["cp"])
+    lcb = 0.5 * lpp + float(p["lcg_fwd_of_midship"])
+
+    def row(label: str, hull=None, kyy: float | None = None, without: tuple[str, ...] = ()) -> None:
+        hull = hull or case["hull"]
+        hs = hydrostatics(hull, vcg=base_mass.vcg, rho=RHO, g=G)
+        k_yy = base_mass.kyy if kyy is None else kyy * lpp
+        mass = MassProperties(RHO * hs.volume, hs.lcb, base_mass.vcg, base_mass.kxx, k_yy, k_yy)
+        out = []
+        for w in case["omegas"]:
+            model = build_model(hull, mass, amplitude=0.01, omega=w, heading_deg=180.0, speed=case["speed"], rho=RHO,
+                                g=G, solve_reach=False)
+            lin = linear_response(model, without=without)
+            out.append(f"{abs(lin.heave):.3f} / {abs(lin.pitch) / (w**2 / G):.3f}")
+        print(f"  {label:44s} C_W {hs.cw:.3f} | " + " | ".join(out))
+
+    print("sensitivity (linear strip model = our frequency domain; heave/a / pitch/(ak) at "
+          + ", ".join(f"{w} rad/s" for w in case["omegas"]) + "); paper FD 0.97/1.12, 1.02/1.09, 0.19/0.26")
+    row("as generated (kyy 0.25 L)")
+    for kyy in (0.22, 0.24, 0.26, 0.28):
+        row(f"kyy {kyy} L", kyy=kyy)
+    row("C_B for the paper's volume (0.567)",
+        hull=parametric_hull(lpp, beam, draft, cb=cb * float(p["displacement_volume"]) / case["hydrostatics"].volume,
+                             cm=cb / cp, lcb=lcb, depth=depth))
+    for se in (0.5, 0.6, 0.75, 0.9):
+        row(f"end-section area coefficient {se} (0.65)",
+            hull=parametric_hull(lpp, beam, draft, cb=cb, cm=cb / cp, lcb=lcb, depth=depth, sigma_end=se))
+    for term in LINEAR_TERMS:
+        row(f"without {term}", without=(term,))
+
+
+def _fang2013() -> None:
+    """Section 5 (module docstring): the seed paper's ship against its tables."""
+    import csv
+    import importlib.util
+
+    from solver.strip import solve_strip
+    from solver.timedomain import ADDED_RESISTANCE, simulate_many
+
+    spec = importlib.util.spec_from_file_location("fang2013", ROOT / "examples" / "fang2013.py")
+    fang = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fang)
+    folder = _validation_dir()
+    case = fang.grid(folder)
+    p, hull, hs, mass = case["particulars"], case["hull"], case["hydrostatics"], case["mass"]
+    sec = hull.section_integrals()
+    cp = hs.volume / (float(np.max(sec["area"])) * hull.lpp)
+    print(f"Fang et al. (2013) ship, generated (parametric_hull): C_B {hs.cb:.4f} (paper {p['cb']}), C_P {cp:.4f} "
+          f"(paper {p['cp']}), C_M {hs.cm:.4f}, C_W {hs.cw:.4f}, LCB {hs.lcb - hull.lpp / 2:+.3f} m from midship "
+          f"(paper LCG {float(p['lcg_fwd_of_midship']):+.2f}), volume {hs.volume:.0f} m^3 (paper "
+          f"{float(p['displacement_volume']):.0f}: {100 * (hs.volume / float(p['displacement_volume']) - 1):+.2f} %), "
+          f"kyy {mass.kyy / hull.lpp:.2f} L")
+    speed, omegas, amps, flares = case["speed"], case["omegas"], case["amplitudes"], case["flares"]
+    k = np.array(omegas) ** 2 / G
+    rows = list(csv.DictReader(line for line in (folder / "fang2013" / "motions_tables_2_3.csv").read_text()
+                               .splitlines() if not line.startswith("#")))
+    with Phase() as fd_t:
+        fd = solve_strip(hull, mass, speeds=[speed], headings_deg=[180.0], omegas=omegas, rho=RHO, g=G)
+    fd_vals = {"heave_over_a": np.abs(fd.motions[2][0, 0]), "pitch_over_ak": np.abs(fd.motions[4][0, 0]) / k}
+    cases = [dict(hull=hull, mass=mass, amplitude=a, omega=w, speed=speed, rho=RHO, g=G)
+             for a in amps for w in omegas]
+    with Phase() as td_t:
+        td = simulate_many(cases)
+    td_vals = {"heave_over_a": np.array([r.harmonics["heave"]["amplitude"][1] / r.amplitude for r in td]),
+               "pitch_over_ak": np.array([r.harmonics["pitch"]["amplitude"][1] / r.amplitude for r in td])
+               / np.tile(k, len(amps))}
+    print(f"  frequency domain {fd_t}; time domain, 9 runs, {td_t}")
+    print("  quantity      omega  | paper FD | ours FD (diff)  | a (m) | paper TD | ours TD (diff)")
+    for q in ("heave_over_a", "pitch_over_ak"):
+        for j, w in enumerate(omegas):
+            ref_fd = next(float(r["value"]) for r in rows if r["quantity"] == q and float(r["omega_rads"]) == w
+                          and r["source"] == "frequency_domain")
+            for i, a in enumerate(amps):
+                ref = next(float(r["value"]) for r in rows if r["quantity"] == q and float(r["omega_rads"]) == w
+                           and r["source"] == "time_domain" and r["flare_deg"] == "0" and float(r["amplitude_m"]) == a)
+                ours = td_vals[q][i * len(omegas) + j]
+                lead = (f"  {q:13s} {w:.3f}  |   {ref_fd:.2f}   | {fd_vals[q][j]:.3f} ({100 * (fd_vals[q][j] / ref_fd - 1):+5.1f} %)"
+                        if i == 0 else " " * 48)
+                print(f"{lead} | {a:.1f}   |   {ref:.2f}   | {ours:.3f} ({100 * (ours / ref - 1):+5.1f} %)")
+    _sensitivity(fang, case)
+    table5 = {}
+    for line in csv.DictReader(x for x in (folder / "fang2013" / "flare_increase_table_5.csv").read_text()
+                               .splitlines() if not x.startswith("#")):
+        table5[(float(line["flare_deg"]), float(line["amplitude_m"]))] = float(line["increase_pct"])
+    resonance = omegas[1]
+    for motions in ("coupled", "linear"):
+        for f_a in ADDED_RESISTANCE:
+            with Phase() as ph:
+                study = flare_study(hull, mass, flare_deg=flares, amplitudes=amps, omegas=[resonance], speed=speed,
+                                    rho=RHO, g=G, added_resistance=f_a, motions=motions)
+            print(f"flare study at {resonance} rad/s, F_A {f_a}, motions {motions} ({len(study['increase_pct']) + 1} "
+                  f"hulls x {len(amps)} amplitudes in {ph}): increase (%) [paper's Table 5]")
+            print("  flare (deg) | " + " | ".join(f"a = {v:g} m" for v in amps))
+            orig = np.array(study["original"]["sigma_quasi_mean"])[:, 0]
+            print("  original    | " + " | ".join(f"sigma {s:6.3f}     " for s in orig))
+            for f, inc in zip(study["flare_deg"], study["increase_pct"]):
+                print(f"  {f:+5.1f}       | " + " | ".join(f"{v[0]:+6.2f} [{table5[(f, a)]:+6.2f}]"
+                                                           for v, a in zip(inc, amps)))
+    n_runs = (len(flares) + 1) * len(amps) * len(omegas)
+    with Phase() as grid:
+        flare_study(hull, mass, flare_deg=flares, amplitudes=amps, omegas=omegas, speed=speed, rho=RHO, g=G,
+                    added_resistance="salvesen")
+    print(f"the paper's full grid: {n_runs} runs (3 frequencies x 3 amplitudes x 7 hulls) in {grid} "
+          f"({grid.wall / n_runs:.2f} s wall, {grid.cpu / n_runs:.2f} s CPU per run)")
+
+
 if __name__ == "__main__":
-    main(*sys.argv[1:2])
+    if sys.argv[1:2] == ["fang2013"]:
+        print(f"load average {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
+        _fang2013()
+    else:
+        main(*sys.argv[1:2])

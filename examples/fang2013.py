@@ -75,6 +75,25 @@ def ship(p: dict[str, str]) -> tuple[Hull, dict]:
     return hull, mass
 
 
+def grid(folder: Path | None = None) -> dict:
+    """The paper's ship and case grid for scripts and tests: ``particulars``, ``hull``, ``mass``
+    (:class:`solver.mass.MassProperties`, mass = rho x volume), ``hydrostatics``, ``speed``
+    (m/s), ``omegas`` (rad/s), ``amplitudes`` (m), ``flares`` (deg)."""
+    from solver.mass import MassProperties
+
+    p = particulars(folder)
+    hull, m = ship(p)
+    hs = hydrostatics(hull, vcg=m["vcg"], rho=RHO, g=G)
+    return {
+        "particulars": p, "hull": hull, "hydrostatics": hs,
+        "mass": MassProperties(RHO * hs.volume, m["lcg"], m["vcg"], m["kxx"], m["kyy"], m["kzz"]),
+        "speed": float(p["speed"]) * KNOT,
+        "omegas": [float(w) for w in p["wave_frequencies"].split()],
+        "amplitudes": [float(a) for a in p["wave_amplitudes"].split()],
+        "flares": [float(f) for f in p["flare_angles"].split()],
+    }
+
+
 def _rounded(hull: Hull, decimals: int = 6) -> dict:
     doc = hull_to_dict(hull)
     for st in doc["stations"]:

@@ -68,6 +68,7 @@ __all__ = [
     "LinearResponse",
     "linear_response",
     "linear_relative_elevation",
+    "LINEAR_TERMS",
     "longitudinal_fk_pitch_moment",
     "running_first_harmonic",
 ]
@@ -566,12 +567,23 @@ class LinearResponse:
     added_resistance: float
 
 
-def linear_response(model: StripModel) -> LinearResponse:
+#: terms that :func:`linear_response` can leave out, to measure what each contributes
+#: (docs/VALIDATION.md, the paper's ship): the pitch moment of the longitudinal Froude-Krylov
+#: force, STF's -(U / i omega_e) h3 speed term of the diffraction pitch moment, the
+#: forward-speed terms of the radiation coefficients (STF eq. 20-27)
+LINEAR_TERMS = ("fk_pitch_moment", "diffraction_speed_term", "radiation_speed_terms")
+
+
+def linear_response(model: StripModel, *, without: tuple[str, ...] = ()) -> LinearResponse:
     """Solve [-omega_e^2 (M + A) + i omega_e B + C] q = F for the model's calm-water coefficients.
 
     The same forces as :meth:`StripModel.evaluate` linearised about calm water (STF 1970
-    eq. 20-36 without transom terms), solved for a unit wave amplitude.
+    eq. 20-36 without transom terms), solved for a unit wave amplitude. ``without`` names
+    :data:`LINEAR_TERMS` to leave out (a sensitivity study; the time domain keeps them all).
     """
+    unknown = set(without) - set(LINEAR_TERMS)
+    if unknown:
+        raise ValueError(f"unknown terms {sorted(unknown)}; choose from {LINEAR_TERMS}")
     wv = model.wave
     U, we, w_, xc = wv.speed, wv.omega_e, model.w, model.xc
     c = model.calm
@@ -580,18 +592,21 @@ def linear_response(model: StripModel) -> LinearResponse:
     rho_g = model.rho * model.g
     zhat = np.exp(-1j * wv.k * xc * wv.cos_beta)  # unit amplitude, crest at G
     what = 1j * wv.omega * zhat
-    r = U / we**2
+    Ur = 0.0 if "radiation_speed_terms" in without else U
+    r = Ur / we**2
     ia0, ia1, ia2 = w_ @ a, w_ @ (xc * a), w_ @ (xc * xc * a)
     ib0, ib1, ib2 = w_ @ b, w_ @ (xc * b), w_ @ (xc * xc * b)
-    A = np.array([[ia0, -ia1 - r * ib0], [-ia1 + r * ib0, ia2 + U * r * ia0]])
-    Bm = np.array([[ib0, -ib1 + U * ia0], [-ib1 - U * ia0, ib2 + U * r * ib0]])
+    A = np.array([[ia0, -ia1 - r * ib0], [-ia1 + r * ib0, ia2 + Ur * r * ia0]])
+    Bm = np.array([[ib0, -ib1 + Ur * ia0], [-ib1 - Ur * ia0, ib2 + Ur * r * ib0]])
     C = rho_g * np.array([[w_ @ B, -(w_ @ (xc * B))], [-(w_ @ (xc * B)), w_ @ (xc * xc * B)]])
     C[1, 1] += model.c55_extra
     M = np.diag([model.m, model.i55])
     f_strip = rho_g * B * S * zhat + D * what
+    Ud = 0.0 if "diffraction_speed_term" in without else U
     F = np.array([
         w_ @ f_strip,
-        -(w_ @ (xc * f_strip)) - U * (w_ @ (D * what / (1j * we))) + model.fk_moment,
+        -(w_ @ (xc * f_strip)) - Ud * (w_ @ (D * what / (1j * we)))
+        + (0.0 if "fk_pitch_moment" in without else model.fk_moment),
     ])
     q = np.linalg.solve(-we**2 * (M + A) + 1j * we * Bm + C, F)
     v_rel = 1j * we * (q[0] - xc * q[1]) + U * q[1] - S * what

@@ -13,17 +13,18 @@ give more resistance with more flare: benchmarks/timedomain.py prints the sweep)
 disagreement is recorded by the strict xfail below, so that a model change which reproduces the
 paper's trend at this wave length is noticed. Both definitions of F_A(t) are checked: the
 Gerritsma-Beukelman radiated energy (default) and the direct pressure integration
-(``added_resistance="pressure"``); the latter gives the same sign (at a = 2 m, +15 deg: -4.9 %
-against -4.2 %), so the disagreement is not a matter of how eq. 15 is read.
+(``added_resistance="pressure"``); the latter gives the same sign (at a = 2 m, +15 deg: -4.5 %
+against -3.4 %), so the disagreement is not a matter of how eq. 15 is read. (The paper's own
+eq. 15, ``added_resistance="salvesen"``, and the paper's ship are in test_fang2013.py.)
 
 The two effects of the flare, separated (``motions="linear"``: heave and pitch of the calm-water
 equations, F_A(t) on the instantaneous wetted hull along that motion): with the motions held at
 their linear values the flare raises the quasi-mean monotonically (measured at a = 2 m, +15 deg:
-+17.3 % radiated energy, +13.2 % pressure; -5 deg: -4.1 % / -3.7 %), the trend the paper reports;
++18.5 % radiated energy, +10.5 % pressure; -5 deg: -4.4 % / -3.0 %), the trend the paper reports;
 the coupled model's net decrease therefore means that the flare's effect through the motions (its
 extra buoyancy and damping on immersion) outweighs its direct effect. (With the radiated-energy
 F_A this mode is not an energy balance: instantaneous b33 along motions solved with calm b33; it
-raises the original hull's sigma itself, 14.31 against 12.81 coupled, so the pressure F_A is the
+raises the original hull's sigma itself, 14.49 against 13.03 coupled, so the pressure F_A is the
 cleaner measure of the direct effect.) The motions themselves must not
 depend on the above-water form in that mode (checked to 1e-9).
 """
@@ -66,8 +67,11 @@ def study(validation_dir, request):
 #: a = 2 m), % over the original hull, as this model itself computed it (benchmarks/timedomain.py
 #: section 4, the README's figures). It pins the model's own output (asserted within 1.5 points),
 #: so it catches a change of the model, not a disagreement with the paper or with measurements;
-#: a deliberate model change that moves it re-records it, stating why.
-DIRECT_EFFECT_15 = {"radiated_energy": 17.27, "pressure": 13.15}
+#: a deliberate model change that moves it re-records it, stating why. Re-recorded for the
+#: deck-edge cap (issue 14: no buoyancy or added mass above the deck edge, which the bow takes
+#: under every cycle at a = 2 m; before, the sides were continued vertically): the pressure F_A
+#: then no longer counts the flare above the 15.4 m deck (13.15 -> 10.52); radiated 17.27 -> 18.50.
+DIRECT_EFFECT_15 = {"radiated_energy": 18.50, "pressure": 10.52}
 
 
 @pytest.fixture(scope="module", params=["radiated_energy", "pressure"])
