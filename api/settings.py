@@ -102,6 +102,9 @@ class Settings(BaseSettings):
         "and every worker must have the same value: the sweepers in the workers delete with theirs")
 
     embedded_worker: bool = Field(True, description="serve starts a local worker with the embedded broker")
+    plot_prerender_s: float = Field(30.0, ge=0, description="time a worker may spend drawing a succeeded job's "
+                                    "plots into the plot cache, s, so its job page opens without drawing; 0: "
+                                    "none (plots are drawn when first asked for)")
     log_level: str = "info"
 
     @model_validator(mode="after")

@@ -11,7 +11,9 @@
 3. store the outcome (result + status in one transaction), fenced by the attempt number;
    while the database is unreachable the write is retried with back-off for up to
    ``Settings.final_write_retry_s`` (:func:`retry_while_unavailable`), so a finished run's
-   result survives a database restart.
+   result survives a database restart;
+4. once succeeded, draw the job's plots into the plot cache (:func:`prerender_plots`; a
+   failure there is only logged), so its job page opens without drawing.
 
 The attempt number is the run's fencing token: a run that lost its claim (its heartbeats
 were late by more than ``heartbeat_stale_s`` and the sweeper gave the job to another worker)
@@ -150,7 +152,27 @@ def execute_job(job_id: str, settings: Settings | None = None,
     with JobReporter(job_id, attempt, settings) as reporter:  # arrays stay numpy: the store keeps them binary
         outcome = run_spec(spec, reporter, time_limit_s=settings.job_time_limit_s,
                            run_case=lambda case, progress: pipeline.run_case_arrays(case, progress))
-    return record(job_id, attempt, outcome, settings)
+    status = record(job_id, attempt, outcome, settings)
+    if status == "succeeded" and settings.plot_prerender_s > 0:
+        prerender_plots(job_id, settings)
+    return status
+
+
+def prerender_plots(job_id: str, settings: Settings) -> None:
+    """Draw the succeeded job's plots into the plot cache (``api.plots.cache.prerender``, within
+    ``settings.plot_prerender_s``), so its job page opens without drawing. The job is done: a failure here
+    is logged and changes nothing (the API draws a missing plot on demand)."""
+    from api.db.session import session_scope
+    from api.plots import cache as plot_cache
+
+    start = time.monotonic()
+    try:
+        with session_scope(settings) as session:
+            drawn = plot_cache.prerender(session, job_id, budget_s=settings.plot_prerender_s)
+    except Exception:  # noqa: BLE001 - see the docstring; a soft time limit lands here too
+        log.warning("job %s: drawing its plots failed (they are drawn on demand)", job_id, exc_info=True)
+        return
+    log.info("job %s: %d plots drawn in %.1f s", job_id, drawn, time.monotonic() - start)
 
 
 def retry_while_unavailable(write: Any, settings: Settings, what: str) -> Any:

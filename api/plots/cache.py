@@ -7,8 +7,10 @@ invalidated; rows go with their job (ON DELETE CASCADE). SVGs are stored zlib-co
 (a lock per key); two API processes may both render it, and the second insert is a no-op.
 
 A cached plot is answered without reading the result (:func:`cached`, a primary-key look-up).
-The job page starts :func:`warm` (a background thread rendering the job's missing plots in page
-order), so that the plots further down the page are drawn while the first ones are looked at.
+The worker draws a job's plots as soon as its result is stored (:func:`prerender`, called by
+``worker.tasks`` after the successful final write, within a time budget), so the cache is warm
+before anyone opens the job page. The job page still starts :func:`warm` (a background thread
+rendering the job's missing plots in page order) for jobs whose plots the worker did not draw.
 """
 from __future__ import annotations
 
@@ -20,14 +22,16 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, Mapping
 
+from sqlalchemy import select
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.orm import Session
 
-from api.db.models import Job, PlotCache, utcnow
-from api.plots.catalog import PlotRef
+from api.db.models import Job, PlotCache, Result, utcnow
+from api.plots.catalog import PlotRef, catalog
 from api.plots.render import render
+from api.results import store as result_store
 
-__all__ = ["svg", "cached", "warm", "version"]
+__all__ = ["svg", "cached", "warm", "prerender", "version", "PRERENDER_BUDGET_S", "PRERENDER_MAX_PLOTS"]
 
 log = logging.getLogger(__name__)
 
@@ -116,3 +120,36 @@ def warm(make_session: Callable[[], Session], job: Job, refs: Sequence[PlotRef],
 
     threading.Thread(target=run, name=f"plots-{job.id[:8]}", daemon=True).start()
     return True
+
+
+#: Default time the worker may spend drawing one job's plots after it succeeded, s
+#: (``Settings.plot_prerender_s``; the container example's 15 plots take ~2-3 s of CPU); the
+#: plots not reached are drawn on demand.
+PRERENDER_BUDGET_S = 30.0
+#: Most plots the worker draws for one job (a case with many headings or points lists more).
+PRERENDER_MAX_PLOTS = 40
+
+
+def prerender(session: Session, job_id: str, *, budget_s: float = PRERENDER_BUDGET_S,
+              max_plots: int = PRERENDER_MAX_PLOTS) -> int:
+    """Draw and store the plots of the succeeded job ``job_id`` that are not cached yet, in page
+    order, until ``max_plots`` were looked at or ``budget_s`` (s, wall) is spent; returns how
+    many were drawn. The result is read back from the store, so the plots are those the API
+    would draw. A job that is not (or no longer) succeeded draws nothing."""
+    start = time.monotonic()
+    job = session.get(Job, job_id)
+    if job is None or job.status != "succeeded":
+        return 0
+    row = session.scalar(select(Result).where(Result.job_id == job_id))
+    if row is None:
+        return 0
+    document = result_store.read(session, row).document()
+    drawn = 0
+    for ref in catalog(document, job.spec)[:max_plots]:
+        if time.monotonic() - start > budget_s:
+            log.info("job %s: plot pre-render stopped after %d plots (budget %g s)", job_id, drawn, budget_s)
+            break
+        if _cached(session, job_id, ref.name) is None:
+            svg(session, job, ref, document)
+            drawn += 1
+    return drawn

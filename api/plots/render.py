@@ -11,10 +11,12 @@ amplitudes per unit wave amplitude; rotations in deg/m (the wire carries rad/m).
 """
 from __future__ import annotations
 
+import gc
 import io
 import math
 import threading
-from typing import Any, Callable, Mapping
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, Mapping
 
 import matplotlib
 import numpy as np
@@ -313,11 +315,27 @@ DRAW: dict[str, Callable[..., None]] = {
 
 def render(ref: PlotRef, document: Doc, spec: Spec = None) -> bytes:
     """SVG bytes of the catalogued plot ``ref`` of ``document`` (case ``spec`` for the points)."""
-    with _LOCK, matplotlib.rc_context(_RC):
+    with _LOCK, matplotlib.rc_context(_RC), _no_gc():
         fig = Figure()
         FigureCanvasAgg(fig)
         DRAW[ref.family](fig, document, spec, ref.key)
         return to_svg(fig)
+
+
+@contextmanager
+def _no_gc() -> Iterator[None]:
+    """The cyclic garbage collector paused for one render. A figure is some thousands of young
+    objects that all survive until it is saved, so the collector ran full passes over the
+    whole process's heap (the result documents included) for nothing: about a quarter of the
+    render's CPU time (benchmarks/plots.py). The figure's cycles are collected afterwards."""
+    paused = gc.isenabled()
+    if paused:
+        gc.disable()
+    try:
+        yield
+    finally:
+        if paused:
+            gc.enable()
 
 
 def render_plot(name: str, document: Doc, spec: Spec = None) -> bytes:
