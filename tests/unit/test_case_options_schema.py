@@ -20,8 +20,8 @@ BASE = {"time_domain": {"amplitude": 0.1, "omega": 1.0}, "flare_study": {"amplit
         "frequency_domain": {}}
 #: the string options of solver.timedomain.simulate and their choices, the default first
 SIMULATE_CHOICES = {"coefficients": ("table", "direct"), "relative_elevation": ("full", "incident"),
-                    "hydrodynamics": ("instantaneous", "calm"), "added_resistance": ("radiated_energy", "pressure"),
-                    "motions": ("coupled", "linear")}
+                    "hydrodynamics": ("instantaneous", "calm"),
+                    "added_resistance": ("radiated_energy", "pressure", "salvesen"), "motions": ("coupled", "linear")}
 
 
 def _case(kind: str, **options) -> dict:
