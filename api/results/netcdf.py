@@ -11,7 +11,7 @@ array of the document, named by its dotted path with ``.`` and other characters 
 ``standard_name`` from :mod:`api.results.names`. Booleans (``valid``, ``defined``) are bytes with
 ``flag_values`` / ``flag_meanings``. Arrays without declared axes get their own
 ``<variable>_index`` dimension. Scalars and texts (hydrostatics, warnings, provenance) are in the
-global attribute ``seakeep_metadata`` as JSON. Variables are zlib-compressed (level 1).
+global attribute ``seakeep_metadata`` as JSON. Variables larger than 4 kB are zlib-compressed (level 1).
 
 ``xarray.open_dataset(path)`` reads the file (with h5netcdf or netCDF4 installed), as do
 ``ncdump`` and the netCDF-C library (netCDF-4 is HDF5 underneath). :func:`iter_netcdf` writes
@@ -35,6 +35,9 @@ from api.results.store import _without_arrays
 CHUNK_BYTES = 1024 * 1024
 ENGINE = "h5netcdf"
 ENCODING = {"zlib": True, "complevel": 1}
+#: Arrays up to this size are stored contiguous, not compressed: a zlib chunk of a few numbers
+#: (the per-speed statistics) is larger than the numbers and slower to write.
+COMPRESS_ABOVE_BYTES = 4096
 
 
 def _var_name(text: str) -> str:
@@ -73,7 +76,11 @@ def dataset(document: dict[str, Any], title: str = "seakeep result", strip_secti
         else:
             values = data
         variables[name] = xr.Variable(dims, values, attrs=var_attrs)
-    return xr.Dataset(variables, coords={k: v for k, v in coords.items()}, attrs=attrs)
+    # Coordinate variables first: h5netcdf writes a dimension scale for each dimension when its
+    # first variable comes; a coordinate variable written after the arrays on its dimension
+    # detaches the scale from every one of them and attaches it again (the container example's
+    # ~930 arrays over speed: 12.3 s -> 5.7 s of CPU for the file; benchmarks/plots.py --serve).
+    return xr.Dataset({**coords, **variables}, attrs=attrs)
 
 
 def _dimensions(coords: dict[str, Any], name: str, leaf: Any, shape: tuple[int, ...]) -> tuple[str, ...]:
@@ -116,7 +123,7 @@ def write_netcdf(document: dict[str, Any], path: str, title: str = "seakeep resu
                  strip_section: bool = False) -> None:
     """Write ``document`` as a netCDF-4 file at ``path``."""
     ds = dataset(document, title, strip_section)
-    encoding = {name: dict(ENCODING) for name in ds.data_vars}
+    encoding = {name: dict(ENCODING) if ds[name].nbytes > COMPRESS_ABOVE_BYTES else {} for name in ds.data_vars}
     ds.to_netcdf(path, engine=ENGINE, encoding=encoding)
 
 
