@@ -365,9 +365,10 @@ def solve_strip(
         (then only the 0.1 sqrt(g/L) floor of every mode applies).
     section_omega_max : float, optional
         Highest frequency the 2D section grid must cover (rad/s); default the largest |omega_e|
-        of these cases. A caller that solves a grid in blocks of speeds passes the whole grid's
-        largest |omega_e|, so that every block interpolates one 2D solution (one cache entry)
-        instead of solving the sections again on its own, shorter grid (same lattice points).
+        of these cases. A caller that solves a grid in blocks (of headings: worker.case_blocks)
+        passes the whole grid's largest |omega_e|, so that every block interpolates one 2D solution
+        (one cache entry) instead of solving the sections again on its own, shorter grid (same
+        lattice points).
 
     Returns
     -------
