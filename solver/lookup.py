@@ -200,3 +200,29 @@ class Table:
         v11 = self._along_tp(j_s, j_h, i_t, dt, f_t)
         return ((v00 * (1.0 - f_h) + v01 * f_h) * (1.0 - f_s)
                 + (v10 * (1.0 - f_h) + v11 * f_h) * f_s)
+
+    def at_speeds(self, heading_deg: np.ndarray, tp: np.ndarray) -> np.ndarray:
+        """Values (N/m^2) at every grid speed for each point's heading and Tp (clamped onto the
+        grid): (n_points, n_speeds). With :meth:`along_speed`, the table along the speed axis of
+        many points, e.g. for the attainable speed's root search, at one interpolation's cost."""
+        h = np.clip(self.fold(heading_deg), self.heading_deg[0], self.heading_deg[-1])
+        t = np.clip(np.asarray(tp, dtype=float), self.tp[0], self.tp[-1])
+        i_h, f_h = _cell(self.heading_deg, h)
+        i_t, f_t = _cell(self.tp, t)
+        dt = t - self.tp[i_t]
+        j_h = np.minimum(i_h + 1, self.heading_deg.size - 1)
+        out = np.empty((h.size, self.speed.size))
+        for i in range(self.speed.size):
+            s = np.full(h.shape, i)
+            out[:, i] = (self._along_tp(s, i_h, i_t, dt, f_t) * (1.0 - f_h)
+                         + self._along_tp(s, j_h, i_t, dt, f_t) * f_h)
+        return out
+
+    def along_speed(self, nodes: np.ndarray, speed: np.ndarray) -> np.ndarray:
+        """Linear interpolation in speed (clamped) of :meth:`at_speeds`'s ``nodes`` at one speed per point."""
+        u = np.clip(np.asarray(speed, dtype=float), self.speed[0], self.speed[-1])
+        i, f = _cell(self.speed, u)
+        if self.speed.size == 1:
+            return nodes[:, 0]
+        rows = np.arange(u.size)
+        return nodes[rows, i] * (1.0 - f) + nodes[rows, i + 1] * f

@@ -138,6 +138,24 @@ def chunk_arrays(spec: dict[str, Any], p: Plan, start: int, stop: int,
     return {"arrays": arrays, "warnings": doc.get("warnings", [])}
 
 
+def build_local(spec: dict[str, Any], progress: Callable[[float, str], None]) -> dict[str, Any]:
+    """The ``lookup_table`` section of a table built in this process (``seakeep solve``): the
+    chunks of the service, run one after the other, the arrays in the section itself. No table
+    id (no service stores it); the same numbers as the workers' build."""
+    p = plan(spec)
+    rows: list[dict[str, Any]] = []
+    n = len(p.blocks)
+    for i, (a, b) in enumerate(p.blocks):
+        rows.append(chunk_arrays(spec, p, a, b, lambda f, m, i=i: progress((i + f) / n, f"chunk {i + 1} of {n}: {m}")))
+    doc = table_document(p, None, None, spec)
+    for method in p.methods:
+        values, mask = array_names(method)
+        doc["r_aw_per_hs2"][method] = np.concatenate([r["arrays"][values] for r in rows])
+        doc["defined"][method] = np.concatenate([r["arrays"][mask] for r in rows])
+    doc["warnings"] = list(dict.fromkeys(w for r in rows for w in r["warnings"]))
+    return doc
+
+
 # ------------------------------------------------------------------------------ fan-out
 def _sender(settings: Settings) -> Callable[[str, int], None]:
     from worker.celery_app import app_for
@@ -366,7 +384,7 @@ CONVENTIONS = {
 UNITS = {"speed": "m s-1", "heading_deg": "degree", "tp": "s", "r_aw_per_hs2": "N m-2"}
 
 
-def table_document(p: Plan, table_id: str, version: int, spec: dict[str, Any]) -> dict[str, Any]:
+def table_document(p: Plan, table_id: str | None, version: int | None, spec: dict[str, Any]) -> dict[str, Any]:
     """The ``lookup_table`` section of the job's result (arrays as placeholders)."""
     doc: dict[str, Any] = {
         "id": table_id, "version": version, "method": p.methods[0], "methods": p.methods,

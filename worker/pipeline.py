@@ -292,10 +292,25 @@ def _flare_study(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: fl
     methods["flare_study"] = "time domain per bow-flare variant (Fang, Lee & Huang 2013)" + _held_note(options)
 
 
+def _lookup_table(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
+                  progress: Progress, result: dict[str, Any], methods: dict[str, str]) -> None:
+    """A lookup table built in this process (``seakeep solve``); the service fans it out to its
+    workers instead (worker.lookup_chunks), with the same numbers."""
+    from worker.lookup_chunks import build_local
+
+    table = build_local(spec, _scaled(progress, 0.05, 0.95))
+    result["warnings"] += table.pop("warnings")
+    result["lookup_table"] = table
+    methods["added_resistance"] = table["method"]
+    methods["lookup_table"] = ("mean added resistance per Hs^2 in irregular seas (solver.lookup), regular-wave runs "
+                               "of the frequency-domain pipeline, built in one process")
+
+
 KINDS: dict[str, Callable[..., None]] = {
     "frequency_domain": _frequency_domain,
     "time_domain": _time_domain,
     "flare_study": _flare_study,
+    "lookup_table": _lookup_table,
 }
 
 

@@ -109,6 +109,14 @@ def forget_verified(prefix: str | None = None) -> None:
             del _verified[key]
 
 
+def cached_principal(database_url: URL, plaintext: str) -> Principal | None:
+    """The principal of a key that :func:`verify_key` verified on the database at ``database_url``
+    less than :data:`CACHE_TTL_S` ago, without any I/O; None when it is not cached (then verify it).
+    For hot async routes (``api.lookups``) that answer from memory without a thread hand-off."""
+    cached = _verified.get((database_url, hashlib.sha256(plaintext.encode()).digest()))
+    return cached[0] if cached is not None and cached[1] > time.monotonic() else None
+
+
 def verify_key(session: Session, plaintext: str, touch: bool = True) -> Principal | None:
     """The principal of a valid, unrevoked key, else None; records ``last_used_at`` (at most
     once a minute). A key verified less than :data:`CACHE_TTL_S` ago is not read again."""

@@ -8,10 +8,12 @@ and, for values, the first bad index (``/hs/17``); nothing is computed before al
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import orjson
 
 from api.lookups.schemas import MAX_QUERY_POINTS
 from api.problems import Problem
@@ -113,24 +115,29 @@ class Decoded:
     method: str
     values: dict[str, Table]
     defined: dict[str, Table]
+    everywhere: dict[str, bool]  # the method is defined at every node: no mask to interpolate
     calm_water: dict[str, Any] | None
 
 
 def _attainable(table: Table, calm: dict[str, Any], p: Points, power: np.ndarray, eta: float) -> np.ndarray:
     """Speed U1 <= U where (R_calm(U1) + Hs^2 T(U1)) U1 / eta_D = power, by bisection on all points
-    at once (solver.speedloss's equation; 50 halvings: 1e-15 of the speed range)."""
+    at once (solver.speedloss's equation; 40 halvings: 1e-12 of the speed range). The table is
+    interpolated in heading and Tp once (:meth:`solver.lookup.Table.at_speeds`); each halving is
+    then a linear interpolation in speed and the calm-water PCHIP."""
     from scipy.interpolate import PchipInterpolator
 
     r_calm = PchipInterpolator(np.asarray(calm["speeds"], float), np.asarray(calm["resistance"], float),
                                extrapolate=True)
+    nodes = table.at_speeds(p.heading_deg, p.tp)
+    hs2 = p.hs ** 2
     lo = np.full_like(p.speed, max(float(calm["speeds"][0]), float(table.speed[0])))
     hi = np.maximum(p.speed, lo)
 
     def excess(u: np.ndarray) -> np.ndarray:
-        return (r_calm(u) + p.hs ** 2 * table(u, p.heading_deg, p.tp, clamp=True)) * u / eta - power
+        return (r_calm(u) + hs2 * table.along_speed(nodes, u)) * u / eta - power
 
     ok = excess(hi) > 0  # at U itself the power is short: the ship slows down
-    for _ in range(50):
+    for _ in range(40):
         mid = 0.5 * (lo + hi)
         high = excess(mid) > 0
         hi = np.where(ok & high, mid, hi)
@@ -140,7 +147,7 @@ def _attainable(table: Table, calm: dict[str, Any], p: Points, power: np.ndarray
 
 def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
     """The query's answer: ``r_aw`` (N), and ``delta_power`` (W), ``attainable_speed`` (m/s) with
-    calm-water data."""
+    calm-water data, as numpy arrays (NaN where the method is not defined; :func:`encode`)."""
     method = p.method or decoded.method
     if method not in decoded.values:
         raise _invalid("/method", f"the table holds no method {method!r}; it holds {', '.join(decoded.values)}")
@@ -152,9 +159,8 @@ def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
         raise _invalid(f"/{field}/{exc.index}", f"{exc}; send \"extrapolate\": \"clamp\" for the nearest grid "
                        "value") from None
     r_aw = p.hs ** 2 * per_hs2
-    mask = decoded.defined[method]
-    defined = (np.ones(r_aw.shape, dtype=bool) if mask.values.all()  # the usual case: no interpolation needed
-               else mask(p.speed, p.heading_deg, p.tp, clamp=True) >= 1.0 - 1e-9)
+    defined = (None if decoded.everywhere[method]  # the usual case: no mask to interpolate
+               else decoded.defined[method](p.speed, p.heading_deg, p.tp, clamp=True) >= 1.0 - 1e-9)
     out: dict[str, Any] = {"table_id": table_id, "method": method, "n": int(r_aw.size),
                            "r_aw": _json(r_aw, defined)}
     calm = decoded.calm_water
@@ -170,9 +176,24 @@ def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
     return out
 
 
-def _json(values: np.ndarray, defined: np.ndarray) -> list[float | None]:
-    out = values.tolist()
-    if not defined.all():
-        for i in np.flatnonzero(~defined):
-            out[i] = None
-    return out
+def _json(values: np.ndarray, defined: np.ndarray | None) -> np.ndarray:
+    """An answer array for :func:`encode`: NaN (written as null) where the method is not defined."""
+    return values if defined is None else np.where(defined, values, np.nan)
+
+
+def decode(body: bytes) -> Any:
+    """The JSON body: orjson (~10x the stdlib on 100 000-point arrays), the stdlib for what orjson
+    refuses but the stdlib reads (NaN, Infinity, integers beyond 64 bits), so that such a point is
+    still a 422 naming its index rather than a 400 for the whole body."""
+    try:
+        return orjson.loads(body)
+    except orjson.JSONDecodeError:
+        try:
+            return json.loads(body)
+        except ValueError as exc:
+            raise Problem(400, f"the body is not valid JSON: {exc}", slug="malformed-json") from None
+
+
+def encode(answer: dict[str, Any]) -> bytes:
+    """The answer as JSON bytes; numpy arrays written by orjson directly (NaN as null)."""
+    return orjson.dumps(answer, option=orjson.OPT_SERIALIZE_NUMPY)

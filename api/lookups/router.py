@@ -3,16 +3,19 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from collections.abc import Iterator
 from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request
-from fastapi.responses import JSONResponse, StreamingResponse
+from fastapi.concurrency import run_in_threadpool
+from fastapi.responses import Response, StreamingResponse
+from fastapi.security import HTTPAuthorizationCredentials
 
-from api.auth.keys import Principal
-from api.deps import ID_PATTERN, SessionDep, require
+from api.auth.keys import Principal, cached_principal
+from api.db.session import request_session, transaction
+from api.deps import ID_PATTERN, SessionDep, current_key, require
+from api.deps import _bearer as bearer  # the one HTTPBearer scheme of the OpenAPI description
 from api.lookups import query, service
 from api.lookups.schemas import MAX_QUERY_POINTS, LookupTableOut, LookupTablePage, QueryIn, QueryOut
 from api.openapi_docs import PROBLEM_RESPONSES, problems
@@ -45,16 +48,25 @@ def get_table(table_id: TableId, who: LookupKey, session: SessionDep) -> dict[st
     return service.table_out(service.get(session, who, table_id))
 
 
-async def _json_body(request: Request) -> Any:
-    """The parsed JSON body (parsed here, not by pydantic: 100 000-point arrays are checked by numpy)."""
-    content_type = request.headers.get("content-type", "")
-    if "json" not in content_type.split(";")[0]:
-        raise Problem(415, f"POST {request.url.path} takes a JSON body: send Content-Type: application/json",
-                      slug="unsupported-media-type")
-    try:
-        return json.loads(await request.body())
-    except ValueError as exc:
-        raise Problem(400, f"the body is not valid JSON: {exc}", slug="malformed-json") from None
+#: Bodies up to this size are answered on the event loop (a few points: well under a millisecond
+#: of work); larger ones, and any that needs the database, on the thread pool.
+INLINE_BODY_BYTES = 16 * 1024
+_needs_scope = require("lookups:read")
+
+
+def _verified(request: Request, credentials: HTTPAuthorizationCredentials | None) -> Principal:
+    """The caller verified on the database (401 unless the key is valid), as ``api.deps.current_key``."""
+    with transaction(lambda: request_session(request.app.state.sessionmaker)) as session:
+        return current_key(session, credentials)
+
+
+def _answer(request: Request, who: Principal, table_id: str, body: bytes) -> Response:
+    points = query.parse(query.decode(body))  # before the table is read: a bad query reads and changes nothing
+    table = service.cached(who, table_id)  # a table queried before costs no database statement
+    if table is None:
+        with transaction(lambda: request_session(request.app.state.sessionmaker)) as session:
+            table = service.decoded(session, service.get(session, who, table_id))
+    return Response(query.encode(query.answer(table_id, table, points)), media_type="application/json")
 
 
 @router.post(
@@ -69,11 +81,21 @@ async def _json_body(request: Request) -> Any:
         "application/json": {"schema": QueryIn.model_json_schema()}}}},
     responses=problems(404, 413, 415, 422),
 )
-def query_table(table_id: TableId, who: LookupKey, session: SessionDep,
-                body: Annotated[Any, Depends(_json_body)]) -> JSONResponse:
-    points = query.parse(body)  # before the table is read: a bad query reads and changes nothing
-    row = service.get(session, who, table_id)
-    return JSONResponse(query.answer(row.id, service.decoded(session, row), points))
+async def query_table(table_id: TableId, request: Request,
+                      credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]) -> Response:
+    # Async, with no sync dependency: a cached key and table are answered on the event loop with
+    # no thread hand-off (each costs up to a GIL switch interval under load); the body is decoded
+    # by orjson and checked by numpy (api.lookups.query), not by pydantic.
+    cached = credentials is not None and cached_principal(request.app.state.sessionmaker.kw["bind"].url,
+                                                          credentials.credentials)
+    who = await _needs_scope(cached or await run_in_threadpool(_verified, request, credentials))
+    if "json" not in request.headers.get("content-type", "").split(";")[0]:
+        raise Problem(415, f"POST {request.url.path} takes a JSON body: send Content-Type: application/json",
+                      slug="unsupported-media-type")
+    body = await request.body()
+    if len(body) <= INLINE_BODY_BYTES and service.cached(who, table_id) is not None:
+        return _answer(request, who, table_id, body)
+    return await run_in_threadpool(_answer, request, who, table_id, body)
 
 
 @router.get("/{table_id}/table.nc", summary="The table as CF-1.8 netCDF-4 (xarray.open_dataset reads it)",

@@ -2,9 +2,12 @@
 
 Owner isolation as for jobs (:func:`api.hulls.service.visible`: admin sees every owner's). A
 table's arrays are its job's ``result_arrays`` (one chunk per speed block, concatenated in order
-by :func:`api.results.store.read`); decoded once per (table id, solver version) into
-:class:`api.lookups.query.Decoded` and kept in a bounded LRU (:data:`CACHE_TABLES`), so a query
-after the first costs two indexed reads (the key, the table row) and the interpolation.
+by :func:`api.results.store.read`); decoded once per table into :class:`api.lookups.query.Decoded`
+and kept in a bounded LRU (:data:`CACHE_TABLES`) with the row's id, owner and solver version. A
+table row never changes once assembled (no route updates or deletes it), so the cached owner
+answers the owner check exactly as the row would (:func:`cached`): a query after the first reads
+nothing from the database (the API key is cached too, ``api.auth.keys``) and costs its parsing and
+the interpolation only.
 """
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ from solver.lookup import Table
 
 #: Decoded tables kept per API process (a 26 x 13 x 18 table of two methods is ~100 kB).
 CACHE_TABLES = 64
-_cache: OrderedDict[tuple[str, str], Decoded] = OrderedDict()
+_cache: OrderedDict[str, tuple[str, Decoded]] = OrderedDict()  # table id -> (owner, decoded)
 _lock = threading.Lock()
 
 
@@ -64,23 +67,37 @@ def stored(session: Session, row: LookupTable) -> store.StoredResult:
     return store.read(session, result)
 
 
+def cached(who: Principal, table_id: str) -> Decoded | None:
+    """The decoded table from this process's cache, None when it is not there; a 404
+    :class:`Problem` for a cached table of another owner (as :func:`get` would answer)."""
+    with _lock:
+        hit = _cache.get(table_id)
+        if hit is None:
+            return None
+        _cache.move_to_end(table_id)
+    owner, value = hit
+    if not who.is_admin and owner != who.owner:
+        raise Problem(404, f"no lookup table {table_id!r}", slug="not-found")
+    return value
+
+
 def decoded(session: Session, row: LookupTable) -> Decoded:
     """The table ready for queries, from the cache or decoded from its arrays."""
-    key = (row.id, row.solver_version)
     with _lock:
-        hit = _cache.get(key)
+        hit = _cache.get(row.id)
         if hit is not None:
-            _cache.move_to_end(key)
-            return hit
+            _cache.move_to_end(row.id)
+            return hit[1]
     doc = stored(session, row).document()["lookup_table"]
     grid = [np.asarray(doc[k], dtype=float) for k in ("speed", "heading_deg", "tp")]
+    defined = {m: np.asarray(a, dtype=float) for m, a in doc["defined"].items()}
     value = Decoded(method=row.method,
                     values={m: Table(*grid, np.asarray(a)) for m, a in doc["r_aw_per_hs2"].items()},
-                    defined={m: Table(*grid, np.asarray(a, dtype=float), tp_method="linear")
-                             for m, a in doc["defined"].items()},
+                    defined={m: Table(*grid, a, tp_method="linear") for m, a in defined.items()},
+                    everywhere={m: bool(a.all()) for m, a in defined.items()},
                     calm_water=doc.get("calm_water"))
     with _lock:
-        _cache[key] = value
+        _cache[row.id] = (row.owner, value)
         while len(_cache) > CACHE_TABLES:
             _cache.popitem(last=False)
     return value

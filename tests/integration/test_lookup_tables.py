@@ -89,10 +89,12 @@ def test_both_workers_took_part_and_the_table_equals_a_one_process_build(setting
     assert len(chunks) == 4 and all(c.status == "done" for c in chunks)
     assert len({c.worker for c in chunks}) == 2, [c.worker for c in chunks]  # each chunk records its worker
 
-    from worker.lookup_chunks import chunk_arrays, plan
+    from worker.pipeline import run_case
 
-    p = plan(CASE)
-    one = chunk_arrays(CASE, p, 0, len(p.speeds), lambda f, m: None)["arrays"]["lookup_table.r_aw_per_hs2.combined"]
+    # the one-process build is what `seakeep solve` runs (worker.lookup_chunks.build_local)
+    local = run_case(CASE)["lookup_table"]
+    one = np.asarray(local["r_aw_per_hs2"]["combined"])
+    assert local["id"] is None and np.asarray(local["defined"]["combined"]).all()
     table = np.asarray(built["result"]["lookup_table"]["r_aw_per_hs2"]["combined"])
     assert table.shape == (4, 13, 7)
     np.testing.assert_allclose(table, one, rtol=1e-12, atol=0.0)
@@ -173,6 +175,9 @@ def test_a_bad_query_names_the_field_and_index_and_changes_nothing(settings_pg, 
 
 def test_unknown_or_another_owners_table_is_404_and_a_key_without_the_scope_403(api_client, built):
     body = {"speed": [5.0], "hs": [1.0], "tp": [8.0], "heading_deg": [180.0]}
+    # the owner's query puts the table in this process's cache: the stranger must still get a 404
+    assert api_client.post(f"/v1/lookup-tables/{built['table_id']}/query", json={**body, "extrapolate": "clamp"},
+                           headers={"Authorization": f"Bearer {built['reader']}"}).status_code == 200
     for key, table_id, status in ((built["reader"], "no-such-table", 404), (built["stranger"], built["table_id"], 404),
                                   (built["writer"], built["table_id"], 403)):
         answer = api_client.post(f"/v1/lookup-tables/{table_id}/query", json=body,
