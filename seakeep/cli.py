@@ -7,6 +7,7 @@ web stack and ``seakeep serve`` does not pull in Celery.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 #: name -> ("module:function", one-line help). Each function takes ``argv``
@@ -21,6 +22,15 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "section": ("seakeep.section_cmd:main", "print the 2D hydrodynamic coefficients of one section"),
     "openapi": ("api.openapi_export:main", "write the OpenAPI description (openapi/openapi.json)"),
 }
+
+
+#: Commands that run many solves side by side (worker processes, the embedded worker of serve):
+#: one BLAS thread per process. Several processes per machine with a BLAS thread pool each
+#: oversubscribe the cores and spin idle threads (a 12 x 73 x 140 grid took 14.8 s of CPU with
+#: the default threads against 7.5 s with one) and starve the API's requests. Set before numpy is
+#: imported; a value in the environment wins.
+SINGLE_BLAS_THREAD = ("worker", "serve")
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _usage() -> str:
@@ -46,6 +56,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"seakeep: unknown command {name!r}\n\n{_usage()}", file=sys.stderr)
         return 2
     target, _ = COMMANDS[name]
+    if name in SINGLE_BLAS_THREAD:
+        for variable in BLAS_THREAD_VARIABLES:
+            os.environ.setdefault(variable, "1")
     module_name, func_name = target.split(":")
     func = getattr(importlib.import_module(module_name), func_name)
     return int(func(rest) or 0)
