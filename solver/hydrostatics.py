@@ -2,7 +2,8 @@
 
 Sectional properties are exact integrals over each station's piecewise-linear contour clipped
 at the local waterline (:meth:`solver.hull.Hull.section_integrals`); they are integrated along
-x with Simpson's rule on the (possibly uneven) station spacing (``scipy.integrate.simpson``),
+x with Simpson's rule on the (possibly uneven) station spacing (:mod:`solver.simpson`, the rule of
+``scipy.integrate.simpson`` without its 0.6 s import),
 which is exact for sectional curves that are cubic in x and accurate to O(h^4) otherwise.
 
 Formulas: PNA Vol. I (Lewis ed., 1988), ch. II "Intact stability" sections 2-3
@@ -24,10 +25,10 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-from scipy.integrate import simpson
 
 from .errors import HullError
 from .hull import Hull
+from .simpson import simpson
 
 __all__ = ["Hydrostatics", "hydrostatics", "integrate_along_x", "wetted_surface"]
 
