@@ -406,7 +406,9 @@ class StripModel:
         the instantaneous wetted sections (Fang, Lee & Huang 2013 eq. 15; Fang 1991).
 
         The frequency-domain formula of :func:`solver.resistance.salvesen.salvesen`,
-        R = -(k cos b / 2) a^2 sum_{j=3,5} Im(conj(eta_j) F_j) + R_7,
+        R = -(k cos b / 2) a^2 sum_{j=3,5} Im(conj(eta_j) F'_j) + R_7,
+        F'_j = F_j - 2 i omega int b33 e^{-kd} zeta_hat N_j dx (the interaction force: the damping
+        part of the diffraction force with the conjugate radiation potential),
         R_7 = -(k cos b / (2 omega_e)) omega^2 a^2 int b33 e^{-2 k d} dx,
         with every section quantity taken at the strip's instantaneous waterline (``delta``):
         - F_3(t), F_5(t): the exciting force and moment per unit wave amplitude of the
@@ -447,11 +449,17 @@ class StripModel:
         eta3 = running_first_harmonic(t, states[:, 0], we, per_period) / a
         eta5 = running_first_harmonic(t, states[:, 1], we, per_period) / a
         scale = -0.5 * wv.k * wv.cos_beta * a * a
-        motion = scale * np.imag(np.conj(eta3) * f3 + np.conj(eta5) * f5)
         breadth = q["breadth"]
         with np.errstate(divide="ignore", invalid="ignore"):
             mean_draft = np.where(breadth > 0.0, area / np.where(breadth > 0.0, breadth, 1.0), 0.0)
-        r7 = scale / we * wv.omega**2 * ((q["b33"] * np.exp(-2.0 * wv.k * mean_draft)) @ self.w)
+        decay = np.exp(-wv.k * mean_draft)
+        # the interaction force: diffraction damping part with the conjugate radiation potential
+        # (solver.resistance.salvesen, the same e^{-kd} as R_7)
+        df = -2j * wv.omega * q["b33"] * decay * zhat
+        f3 = f3 + df @ self.w
+        f5 = f5 - (df * self.xc) @ self.w - U * (df @ self.w) / (1j * we)
+        motion = scale * np.imag(np.conj(eta3) * f3 + np.conj(eta5) * f5)
+        r7 = scale / we * wv.omega**2 * ((q["b33"] * decay**2) @ self.w)
         out = motion + r7
         if parts:
             return out, {"motion": motion, "diffraction": r7}

@@ -227,7 +227,7 @@ def added_resistance(
         raw["gerritsma_beukelman"], valid["gerritsma_beukelman"] = np.where(re_ok, gb, 0.0), re_ok
     if "salvesen" in wanted:
         total, r7 = salvesen(heave, pitch, strip.F[2], strip.F[4], x_rel, strip.b33_e, headings, omega, omega_e,
-                             g=g, section_draft=d_sec)
+                             g=g, section_draft=d_sec, speeds=speeds)
         raw["salvesen"], parts["salvesen"] = np.where(re_ok, total, 0.0), {"diffraction_r7": np.where(re_ok, r7, 0.0)}
         valid["salvesen"] = re_ok
     n_bad = int(np.count_nonzero(~re_ok))

@@ -205,10 +205,10 @@ def test_the_papers_largest_wave_neither_emerges_the_bow_nor_immerses_the_deck(f
 FLARE_15 = {
     ("radiated_energy", "coupled"): (-1.67, False),
     ("pressure", "coupled"): (1.26, True),
-    ("salvesen", "coupled"): (0.00, False),
+    ("salvesen", "coupled"): (-0.17, False),  # issue 15 interaction force (before: 0.00)
     ("radiated_energy", "linear"): (3.29, True),
     ("pressure", "linear"): (7.38, True),
-    ("salvesen", "linear"): (1.84, True),
+    ("salvesen", "linear"): (3.46, True),  # issue 15 interaction force (before: 1.84)
 }
 
 

@@ -189,7 +189,8 @@ def test_equivalent_wave_closes_the_gap_only_at_high_speed(s175, validation_dir)
 # README table, the other methods' peaks (sigma_aw), [speed 20..0 kn][head 180, bow 150]: a
 # regression band of 3 % on these figures of the model (not reference data)
 OTHER_PEAKS = {
-    "salvesen": [[12.74, 12.70], [10.57, 10.89], [8.39, 8.93], [6.34, 6.90], [5.31, 5.49]],
+    # with the interaction force of issue 15 (before: 12.74 12.70 / 10.57 10.89 / 8.39 8.93 / 6.34 6.90 / 5.31 5.49)
+    "salvesen": [[10.31, 10.09], [7.52, 7.68], [4.96, 5.31], [3.78, 3.29], [4.50, 4.18]],
     "boese": [[13.72, 12.40], [11.73, 11.26], [8.42, 8.46], [4.00, 4.91], [1.22, 1.48]],
     "combined": [[12.12, 11.36], [9.00, 8.77], [5.54, 5.78], [2.87, 3.10], [2.48, 2.12]],
 }
@@ -202,13 +203,45 @@ def test_other_methods_peaks_are_the_readme_table(s175, method):
     np.testing.assert_allclose(peaks[::-1], OTHER_PEAKS[method], rtol=0.03)
 
 
-def test_combined_is_the_closest_to_veres_in_head_seas_at_every_speed(s175):
-    # README: of the potential-flow methods side by side, the recommended one is nearest the
-    # VERES head-sea peak at every speed (measured: 0 kn -0.1 %, 20 kn +7.6 %)
+#: head-sea peak error against VERES (computed by VERES's G&B, not measured), per method and speed
+#: 0, 5, 10, 15, 20 kn, as measured (issue 15); asserted within +-0.03. Salvesen with the interaction
+#: force is nearest at 10-20 kn, combined at 0-5 kn
+VERES_HEAD_PEAK_ERROR = {
+    "gerritsma_beukelman": (0.811, 0.357, 0.170, 0.135, 0.108),
+    "salvesen": (0.814, 0.422, -0.019, -0.092, -0.084),
+    "boese": (-0.508, 0.505, 0.666, 0.417, 0.219),
+    "combined": (-0.001, 0.078, 0.096, 0.087, 0.076),
+}
+
+
+@pytest.mark.parametrize("method", sorted(VERES_HEAD_PEAK_ERROR))
+def test_head_sea_peak_error_against_veres_is_the_recorded_one(s175, method):
     ref, ar, speeds, _ = s175
     for si, u in enumerate(speeds):
         sel = (ref["speed_ms"] == u) & (ref["heading_veres_deg"] == 0.0)
-        veres = ref["sigma_aw"][sel].max()
-        err = {m: abs(ar.sigma_aw[m][si, 0].max() / veres - 1.0)
-               for m in ("gerritsma_beukelman", "salvesen", "boese", "combined")}
-        assert min(err, key=err.get) == "combined", (u, err)
+        err = ar.sigma_aw[method][si, 0].max() / ref["sigma_aw"][sel].max() - 1.0
+        assert err == pytest.approx(VERES_HEAD_PEAK_ERROR[method][si], abs=0.03), (u, err)
+
+
+def test_every_method_vanishes_in_long_waves_on_the_s175(validation_dir):
+    # issue 15: the S175 at 0 and 20 kn, head and bow seas, lambda/L 3-20 (solver.resistance.salvesen
+    # before the interaction force: 1.49 at 3, 0.19 at 10). Bound |sigma| <= 0.2 (3 / (lambda/L))^3,
+    # the k^3 rate of tests/unit/test_resistance_long_waves.py (measured largest: Boese 0.168 at
+    # lambda/L 3, 0.166 at 0 kn bow seas: the roll resonance, T_roll 16.7 s ~ lambda/L 2.5 with GM 1 m,
+    # moves its waterline; 0.006 at lambda/L 4); Salvesen's total below 5 % of its O(k^2) diffraction
+    # part R_7 from lambda/L 6 on
+    from solver.resistance import METHODS
+
+    hull, p = load_reference_hull("s175", validation_dir)
+    mass = MassProperties(p["mass"], p["lcg"], p["vcg"], p["kxx"], p["kyy"], p["kzz"])
+    ratios = np.array([3.0, 4.0, 6.0, 10.0, 20.0])
+    st = solve_strip(hull, mass, speeds=[0.0, 10.289], headings_deg=[180.0, 150.0],
+                     omegas=np.sqrt(2 * np.pi * G / (ratios * hull.lpp)), rho=RHO, g=G)
+    ar = added_resistance(st, hull, rho=RHO, g=G)
+    bound = 0.2 * (3.0 / ratios) ** 3
+    for name in METHODS:
+        sig = np.abs(np.where(ar.valid[name], ar.sigma_aw[name], 0.0))
+        assert np.all(sig <= bound), (name, np.round(sig, 4))
+    far = ratios >= 6.0
+    r7 = ar.parts["salvesen"]["diffraction_r7"][..., far]
+    assert np.all(np.abs(ar.methods["salvesen"][..., far]) <= 0.05 * np.abs(r7))
