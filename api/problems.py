@@ -19,16 +19,14 @@ from __future__ import annotations
 import logging
 from collections.abc import Sequence
 from http import HTTPStatus
-from typing import Any
-
-from fastapi import FastAPI, Request
-from fastapi.exceptions import RequestValidationError
-from fastapi.responses import JSONResponse
-from sqlalchemy.exc import DBAPIError
-from sqlalchemy.exc import TimeoutError as PoolTimeout
-from starlette.exceptions import HTTPException as StarletteHTTPException
+from typing import TYPE_CHECKING, Any
 
 from solver.errors import SolverError, join_pointer
+
+if TYPE_CHECKING:  # the web stack is imported where a handler is built: seakeep solve and the
+    # worker use the messages and Problem without FastAPI or SQLAlchemy (test_cold_start.py)
+    from fastapi import FastAPI, Request
+    from fastapi.responses import JSONResponse
 
 log = logging.getLogger("seakeep.api")
 
@@ -156,7 +154,14 @@ def invalid(pointer: str, detail: str, *, status: int = 422, title: str = "Inval
                    errors=[{"pointer": pointer, "detail": detail}])
 
 
+def problem_type(slug: str) -> str:
+    """The problem-type URI of ``slug`` (job errors use the same base as the API's answers)."""
+    return TYPE_BASE + slug
+
+
 def problem_response(problem: Problem, instance: str) -> JSONResponse:
+    from fastapi.responses import JSONResponse
+
     return JSONResponse(problem.document(instance), status_code=problem.status,
                         media_type=MEDIA_TYPE, headers=problem.headers)
 
@@ -356,6 +361,10 @@ def allowed_methods(request: Request) -> list[str]:
 
 def install(app: FastAPI) -> None:
     """Register the handlers on ``app`` (one place for every error)."""
+    from fastapi.exceptions import RequestValidationError
+    from sqlalchemy.exc import DBAPIError
+    from sqlalchemy.exc import TimeoutError as PoolTimeout
+    from starlette.exceptions import HTTPException as StarletteHTTPException
 
     @app.exception_handler(Problem)
     async def _problem(request: Request, exc: Problem) -> JSONResponse:

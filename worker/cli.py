@@ -121,12 +121,12 @@ def validate_case(document: dict[str, Any]) -> dict[str, Any]:
     """Validate ``document`` as ``POST /v1/jobs`` does; returns the spec the job would store.
 
     The wire schema (``api.schemas.case.CaseIn``, its errors in ``api.problems`` words) and
-    the API's own spec builder (``api.jobs.service.inline_spec``: geometry check, speeds in
+    the API's own spec builder (``api.jobs.inline.inline_spec``: geometry check, speeds in
     m/s) make both paths accept, reject and run the same documents.
     """
     from pydantic import ValidationError
 
-    from api.jobs.service import inline_spec
+    from api.jobs.inline import inline_spec
     from api.problems import validation_items
     from api.schemas.case import CaseIn
     from solver.errors import SolverError

@@ -31,6 +31,7 @@ from sqlalchemy.orm import Session
 
 from api.db.models import FINISHED_STATUSES, Job, utcnow
 from api.db.session import session_scope
+from api.problems import problem_type
 from api.results.store import add_result
 from api.settings import Settings, get_settings
 
@@ -45,13 +46,6 @@ def lost_error(attempts: int) -> dict[str, Any]:
         "detail": f"the worker running the job died on each of its {attempts} attempts (killed, out of "
                   "memory or crashed); it is not tried again",
     }
-
-
-def problem_type(slug: str) -> str:
-    """The problem-type URI of a job error: the same base as the API's problem+json answers."""
-    from api.problems import TYPE_BASE
-
-    return TYPE_BASE + slug
 
 
 def _stale_before(settings: Settings, now: datetime) -> datetime:

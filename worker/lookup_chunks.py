@@ -32,13 +32,16 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import socket
 import time
 from dataclasses import dataclass
 from datetime import timedelta
 from typing import Any, Callable
 
 import numpy as np
-from celery import shared_task
+from billiard.exceptions import WorkerLostError
+from celery import Task, shared_task
+from celery.worker.request import Request
 from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError
 
@@ -465,7 +468,60 @@ def assemble(job_id: str, settings: Settings | None = None) -> bool:
     return True
 
 
-@shared_task(name=LOOKUP_CHUNK_TASK, acks_late=True, reject_on_worker_lost=True)
+def release_lost_chunk(job_id: str, chunk: int, worker: str, settings: Settings | None = None) -> str | None:
+    """The pool child ``worker`` (``host/pid``) died while running chunk ``chunk``: queue the chunk
+    again now (the job failed once the chunk has had ``max_attempts``), as
+    :func:`worker.lifecycle.release_lost` does for jobs. Fenced on the chunk's worker and attempt;
+    returns the chunk's new status, or None when the chunk is not that child's running one."""
+    settings = settings or get_settings()
+    now = utcnow()
+    with session_scope(settings) as session:
+        row = session.execute(select(LookupChunk).where(LookupChunk.job_id == job_id, LookupChunk.chunk == chunk,
+                                                        LookupChunk.status == "running", LookupChunk.worker == worker)
+                              .with_for_update()).scalar_one_or_none()
+        job = session.get(Job, job_id)
+        if row is None or job is None:
+            return None
+        if row.attempts >= job.max_attempts:
+            lost = lifecycle.lost_error(row.attempts)
+            fail_chunk(session, job_id, chunk, row.attempts, lost | {"detail": f"chunk {chunk} of the lookup table: "
+                                                                              f"{lost['detail']}"}, now)
+            status = "failed"
+        elif session.execute(update(LookupChunk).where(*_chunk_owned(job_id, chunk, row.attempts),
+                                                       LookupChunk.worker == worker)
+                             .values(status="queued", enqueued_at=now)
+                             .execution_options(synchronize_session=False)).rowcount == 1:
+            status = "queued"
+        else:
+            return None
+    log.warning("job %s: chunk %d: worker %s died at attempt %d: %s", job_id, chunk, worker, row.attempts, status)
+    return status
+
+
+class ChunkRequest(Request):
+    """Request class of ``seakeep.run_lookup_chunk``: a pool child that died mid-chunk (SIGKILL,
+    out of memory) has its chunk queued again at once (:func:`release_lost_chunk`) before Celery
+    re-queues the message (``task_reject_on_worker_lost``), so the redelivery is claimed at once
+    instead of waiting for the chunk's heartbeat to go stale. Runs in the worker's main process,
+    which knows the child's pid (as ``worker.tasks.JobRequest`` for jobs)."""
+
+    def on_failure(self, exc_info: Any, send_failed_event: bool = True, return_ok: bool = False) -> None:
+        exc = getattr(exc_info.exception, "exc", exc_info.exception)  # ExceptionWithTraceback
+        if isinstance(exc, WorkerLostError) and len(self.args) >= 2 and self.worker_pid is not None:
+            try:
+                release_lost_chunk(str(self.args[0]), int(self.args[1]), f"{socket.gethostname()}/{self.worker_pid}")
+            except Exception:  # noqa: BLE001 - the sweeper re-queues it later (stale heartbeat)
+                log.exception("job %s: chunk %s could not be re-queued after its worker died", *self.args[:2])
+        super().on_failure(exc_info, send_failed_event=send_failed_event, return_ok=return_ok)
+
+
+class ChunkTask(Task):
+    """Task class of ``seakeep.run_lookup_chunk`` (see :class:`ChunkRequest`)."""
+
+    Request = ChunkRequest
+
+
+@shared_task(name=LOOKUP_CHUNK_TASK, base=ChunkTask, acks_late=True, reject_on_worker_lost=True)
 def run_lookup_chunk(job_id: str, chunk: int) -> str:
     """Run chunk ``chunk`` of lookup-table job ``job_id`` (module docstring)."""
     return execute_chunk(job_id, int(chunk))

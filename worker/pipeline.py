@@ -30,7 +30,6 @@ from solver.hull import Hull, hull_from_dict
 from solver.hydrostatics import hydrostatics
 from solver.mass import MassProperties
 from solver.sections import SectionCache
-from solver.speedloss import METHOD as SPEED_LOSS_METHOD
 from worker.case_blocks import solve_in_blocks
 
 Progress = Callable[[float, str], None]
@@ -121,7 +120,6 @@ def resistance_document(resistance: Any) -> dict[str, Any]:
 def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
                       progress: Progress, result: dict[str, Any], methods: dict[str, str]) -> None:
     from solver.resistance import added_resistance
-    from solver.seastates import sea_state_results
     from solver.strip import solve_strip
 
     conditions = spec["conditions"]
@@ -172,6 +170,8 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
     methods["added_resistance"] = resistance.recommended
 
     if spec.get("sea_states"):
+        from solver.seastates import sea_state_results  # spectra, statistics: scipy.special/integrate
+
         progress(0.85, "sea states")
         result["sea_states"] = sea_state_results(
             strip.speed, strip.heading_deg, strip.omega, strip.omega_e, strip.k, strip.motions,
@@ -183,6 +183,8 @@ def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rh
         methods["sea_states"] = "linear spectral analysis (PNA Vol. III sections 4-5)"
         calm = options.get("calm_water")
         if calm is not None:
+            from solver.speedloss import METHOD as SPEED_LOSS_METHOD  # scipy.interpolate/optimize: only here
+
             _speed_loss(calm, strip.speed, result["sea_states"], resistance.recommended)
             methods["speed_loss"] = SPEED_LOSS_METHOD
 

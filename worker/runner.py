@@ -25,11 +25,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from billiard.exceptions import SoftTimeLimitExceeded, TimeLimitExceeded
-
-from api.results.store import check_strict_json
+# Only what a run needs: ``seakeep solve`` imports this module, so no database layer
+# (api.results.store, worker.lifecycle), no Celery/billiard at import (tests/unit/test_cold_start.py).
+from api.problems import problem_type
+from api.results.arrays import check_strict_json
 from solver.errors import SolverError
-from worker.lifecycle import problem_type
 
 log = logging.getLogger(__name__)
 
@@ -67,6 +67,8 @@ def time_limit_error(limit_s: float) -> dict[str, Any]:
 
 def outcome_for_exception(exc: BaseException, *, time_limit_s: float | None = None) -> Outcome:
     """Map an exception that ended a run to its :class:`Outcome` (table in the module doc)."""
+    from billiard.exceptions import SoftTimeLimitExceeded, TimeLimitExceeded
+
     from worker.pipeline import Cancelled
 
     if isinstance(exc, Cancelled):

@@ -15,7 +15,7 @@ from api.auth.keys import Principal
 from api.db.models import Job, Result, new_id, utcnow
 from api.hulls import service as hulls
 from api.jobs import idempotency
-from api.jobs.checks import check_spec
+from api.jobs.inline import _checked, inline_spec  # noqa: F401 - inline_spec: part of this service
 from api.jobs.schemas import JobOut
 from api.jobs.views import job_out
 from api.db.session import EncodedJSON
@@ -62,34 +62,6 @@ def _serialise_identical(session: Session, owner: str, digest: str) -> None:
     if session.get_bind().dialect.name == "postgresql":
         key = int.from_bytes(hashlib.sha256(f"{owner}\x00{digest}".encode()).digest()[:8], "big", signed=True)
         session.execute(text("SELECT pg_advisory_xact_lock(:k)"), {"k": key})
-
-
-def inline_spec(case: CaseIn) -> dict[str, Any]:
-    """The stored spec of a case with an inline hull (pure: no session, no key).
-
-    Checks the geometry semantics (``api.hulls.service.check_geometry``: ``HullError`` with its
-    pointer, a 422 in the API; a geometry that passed lately is not checked again,
-    ``require_valid_geometry``), converts ``speeds_kn`` / ``froude_numbers`` to m/s and checks the
-    rules the solver would otherwise apply only in the worker (``api.jobs.checks.check_spec``:
-    ``SolverError``, a 422). ``seakeep solve`` uses it, so the local path and ``POST /v1/jobs``
-    store the same spec.
-    """
-    if case.hull_id is not None or case.hull is None:
-        raise invalid("/hull_id", "a registered hull needs the service; give 'hull' and 'mass' inline")
-    spec = case.model_dump(mode="json", exclude_none=True)
-    spec.pop("force", None)
-    # the geometry checks (build_hull, ~2 ms for the Wigley example) stay at submission: a bad
-    # contour or a hull that floats nothing is a 422 naming the field, not a failed job
-    hulls.require_valid_geometry(case.hull)
-    return _checked(spec, case)
-
-
-def _checked(spec: dict[str, Any], case: CaseIn) -> dict[str, Any]:
-    """``spec`` (hull inline) with its speeds in m/s, after the solver's rules (check_spec)."""
-    if case.conditions is not None:
-        spec["conditions"]["speeds"] = case.conditions.speeds_m_s(spec["hull"]["lpp"], case.environment.g)
-    check_spec(spec)
-    return spec
 
 
 def build_spec(session: Session, who: Principal, case: CaseIn) -> tuple[dict[str, Any], str | None]:

@@ -16,6 +16,7 @@ numbers as the solver computed.
 from __future__ import annotations
 
 import io
+import json
 import zlib
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -175,3 +176,24 @@ def first_not_finite(document: Any, path: tuple[str | int, ...] = ()) -> str | N
         if found is not None:
             return found
     return None
+
+
+def check_strict_json(document: dict[str, Any]) -> None:
+    """Raise ``ValueError`` naming the first value of ``document`` that is not a finite number,
+    TypeError for a member JSON cannot hold; numpy arrays are checked without being converted."""
+    where = first_not_finite(document)
+    if where is not None:
+        raise ValueError(f"{where}: not a finite number")
+    json.dumps(_without_arrays(document), allow_nan=False)
+
+
+def _without_arrays(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "biuf":
+            raise TypeError(f"an array of {value.dtype} cannot be stored")
+        return None
+    if isinstance(value, dict):
+        return {k: _without_arrays(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_without_arrays(v) for v in value]
+    return value

@@ -25,31 +25,14 @@ from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
 from api.db.models import Result, ResultArray
-from api.results.arrays import CODEC, StoredArray, decode, encode, first_not_finite, join, nbytes, split
+# check_strict_json and _without_arrays live in api.results.arrays (no SQLAlchemy: seakeep solve checks
+# its result without importing the database layer); imported here for the writers and api.results.netcdf
+from api.results.arrays import (CODEC, StoredArray, _without_arrays, check_strict_json, decode,  # noqa: F401
+                                encode, first_not_finite, join, nbytes, split)
 
 STORAGE_DOCUMENT = "document"
 STORAGE_ARRAYS = "arrays"
 
-
-def check_strict_json(document: dict[str, Any]) -> None:
-    """Raise ``ValueError`` naming the first value of ``document`` that is not a finite number,
-    TypeError for a member JSON cannot hold; numpy arrays are checked without being converted."""
-    where = first_not_finite(document)
-    if where is not None:
-        raise ValueError(f"{where}: not a finite number")
-    json.dumps(_without_arrays(document), allow_nan=False)
-
-
-def _without_arrays(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        if value.dtype.kind not in "biuf":
-            raise TypeError(f"an array of {value.dtype} cannot be stored")
-        return None
-    if isinstance(value, dict):
-        return {k: _without_arrays(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_without_arrays(v) for v in value]
-    return value
 
 
 def stored_size(document: dict[str, Any]) -> int:

@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Annotated, Any, Literal, Union, get_args
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from api.settings import Settings
 from solver.errors import join_pointer
+
+if TYPE_CHECKING:  # pydantic-settings only where limits are checked (not in seakeep solve)
+    from api.settings import Settings
 
 ANALYSIS_KINDS = ("frequency_domain", "time_domain", "flare_study", "lookup_table")
 KNOT = 1852.0 / 3600.0  # m/s per knot

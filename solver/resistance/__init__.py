@@ -46,9 +46,9 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..errors import SolverError
+from ..hull import pchip  # scipy's PchipInterpolator slopes, no scipy.interpolate import
 from ..strip import W_FLOOR_NONDIM
 from .boese import boese
 from .combined import blend
@@ -241,7 +241,7 @@ def added_resistance(
             f"value 0){fallback}")
     if "boese" in wanted:
         xf = np.linspace(hull.x[0], hull.x[-1], 241)
-        yf = np.clip(PchipInterpolator(hull.x, 0.5 * np.asarray(hull.section_breadth()))(xf), 0.0, None)
+        yf = np.clip(pchip(hull.x, 0.5 * np.asarray(hull.section_breadth()), xf), 0.0, None)
         total, r_wl = boese(xf - strip.lcg, yf, _sectional_drafts(hull, xf), heave, pitch, roll, headings, omega,
                             rho=rho, g=g)
         raw["boese"], parts["boese"] = total, {"waterline": r_wl}

@@ -10,8 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 from scipy.special import i1e, k1e
+
+from ..hull import pchip  # scipy's PchipInterpolator slopes without scipy.interpolate's 0.5 s import
 
 __all__ = ["ShipParticulars", "Waterline", "particulars", "waterline", "waterline_from_offsets", "draft_coefficient", "sigma_scale"]
 
@@ -90,7 +91,7 @@ def waterline_from_offsets(x: np.ndarray, half_breadth: np.ndarray, n_points: in
     x = np.asarray(x, dtype=float)
     y = np.asarray(half_breadth, dtype=float)
     xf = np.union1d(np.linspace(x[0], x[-1], n_points), x)  # keep the offsets' own points (corners)
-    yf = np.clip(PchipInterpolator(x, y)(xf), 0.0, None)
+    yf = np.clip(pchip(x, y, xf), 0.0, None)
     # port side aft -> fwd, stem closure, starboard fwd -> aft, transom closure
     pts = [np.column_stack([xf, yf])]
     if yf[-1] > 0:
@@ -124,7 +125,7 @@ def particulars(hull) -> ShipParticulars:
     draft = float(hull.draft)
     cb = volume / (lpp * beam * draft)
     xf = np.linspace(x[0], x[-1], 2001)
-    yf = PchipInterpolator(x, y)(xf)
+    yf = pchip(x, y, xf)
     full = np.flatnonzero(yf >= 0.99 * 0.5 * beam)
     wet = np.flatnonzero(yf > 1e-9 * beam)
     x_fwd, x_aft = xf[wet[-1]], xf[wet[0]]

@@ -11,7 +11,7 @@ import math
 
 import pytest
 
-from api.jobs import service
+from api.jobs import inline  # inline_spec looks check_spec up there
 from api.jobs.service import inline_spec
 from api.schemas.case import MAX_OMEGA, MIN_OMEGA, CaseIn
 from solver.errors import SolverError
@@ -51,7 +51,7 @@ def _refused(case: dict) -> SolverError | None:
 def _worker_pointer(case: dict) -> str | None:
     """The pointer the worker fails the case's stored spec at (the checks left out), None if it runs."""
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(service, "check_spec", lambda spec: None)
+        patch.setattr(inline, "check_spec", lambda spec: None)
         spec = inline_spec(CaseIn.model_validate(case))
     out = run_spec(spec)
     return (out.error or {}).get("pointer") if out.status != "succeeded" else None

@@ -22,7 +22,7 @@ from api.auth.keys import create_key
 from api.db.migrate import upgrade
 from api.db.models import Job
 from api.db.session import dispose_engines, get_engine, session_scope
-from api.hulls import service as hulls
+from api.hulls import geometry as hulls  # the check and its memo (re-exported by api.hulls.service)
 from api.jobs import service
 from api.jsonutil import spec_hash
 from api.schemas.case import CaseIn
