@@ -64,6 +64,11 @@ def interpolate_heading(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Interpolate RAOs linearly in heading on the periodic circle, with mirror symmetry.
 
+    The computed headings and their mirror images ``360 - beta`` (sign ``parity``) make a sorted
+    circle; each target takes the two headings that bracket it there, gathered straight from
+    ``values`` with the sign and weight folded into one factor, so no extended copy of the RAOs
+    over the mirrored headings is made (the output is the only array of the RAOs' size).
+
     Parameters
     ----------
     values : (n_c, n_s, n_h, n_w) array (complex or real)
@@ -83,20 +88,28 @@ def interpolate_heading(
     h = np.mod(np.asarray(headings_deg, dtype=float), 360.0)
     t = np.mod(np.asarray(targets_deg, dtype=float), 360.0)
     vals = np.asarray(values)
+    parity = np.asarray(parity, dtype=float)
     mirror = np.mod(360.0 - h, 360.0)
-    new = np.array([not np.any(np.isclose(np.abs(((m - h) + 180.0) % 360.0 - 180.0), 0.0, atol=1e-6)) for m in mirror])
+    gap = np.abs(((mirror[:, None] - h[None, :]) + 180.0) % 360.0 - 180.0)
+    new = ~np.any(np.isclose(gap, 0.0, atol=1e-6), axis=1)  # a mirror image that is not a computed heading
     ang = np.concatenate([h, mirror[new]])
-    ext = np.concatenate([vals, parity[:, None, None, None] * vals[:, :, new]], axis=2)
+    source = np.concatenate([np.arange(h.size), np.flatnonzero(new)])  # index into the computed headings
+    mirrored = np.concatenate([np.zeros(h.size, dtype=bool), np.ones(int(new.sum()), dtype=bool)])
     order = np.argsort(ang)
-    ang, ext = ang[order], ext[:, :, order]
+    ang, source, mirrored = ang[order], source[order], mirrored[order]
     # close the circle: the first heading again at +360
     ang_c = np.append(ang, ang[0] + 360.0)
-    ext_c = np.concatenate([ext, ext[:, :, :1]], axis=2)
+    source_c, mirrored_c = np.append(source, source[0]), np.append(mirrored, mirrored[0])
     t_shift = np.where(t < ang[0], t + 360.0, t)
     j = np.clip(np.searchsorted(ang_c, t_shift, side="right") - 1, 0, ang.size - 1)
     span = ang_c[j + 1] - ang_c[j]
     w = np.where(span > 0.0, (t_shift - ang_c[j]) / np.where(span > 0.0, span, 1.0), 0.0)
-    out = ext_c[:, :, j] * (1.0 - w)[None, None, :, None] + ext_c[:, :, j + 1] * w[None, None, :, None]
+    out = np.empty(vals.shape[:2] + (t.size,) + vals.shape[3:], dtype=np.result_type(vals.dtype, float))
+    for c in range(vals.shape[0]):  # a component at a time: one temporary of a component's size
+        factor0 = np.where(mirrored_c[j], parity[c], 1.0) * (1.0 - w)  # sign x weight (the sign is exact)
+        factor1 = np.where(mirrored_c[j + 1], parity[c], 1.0) * w
+        np.multiply(vals[c][:, source_c[j]], factor0[None, :, None], out=out[c])
+        out[c] += vals[c][:, source_c[j + 1]] * factor1[None, :, None]
     fold = lambda a: np.where(a > 180.0, 360.0 - a, a)  # noqa: E731
     fh, ft = fold(h), fold(t)
     outside = (ft < fh.min() - 1e-6) | (ft > fh.max() + 1e-6)

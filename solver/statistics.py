@@ -156,12 +156,28 @@ def _log_cdf_of_maxima(eta: np.ndarray, epsilon: float) -> np.ndarray:
     return np.log(np.clip(f, 1e-300, 1.0))
 
 
+#: Cases per block of :func:`expected_maximum` (sorted by N, so a block's transition band is narrow;
+#: 64 x 4001 doubles = 2 MB, in cache).
+MAXIMA_BLOCK = 64
+#: |N log F| below which 1 - F^N is summed by its series -x - x^2/2 - x^3/6 - x^4/24 (x = N log F):
+#: the next term is below 1e-20 of the first.
+_SERIES_BELOW = 1e-4
+#: N log F below which 1 - F^N == 1.0 exactly in double precision (F^N < 4e-18 < 2^-54).
+_FLAT_BELOW = -40.0
+
+
 def expected_maximum(n_cycles: np.ndarray | float, epsilon: float = 0.0, m0: np.ndarray | float = 1.0) -> np.ndarray:
     """Expected value of the largest of N maxima, by the exact integral (Cartwright & Longuet-Higgins 1956).
 
     ``E[max] = sqrt(m0) int_0^inf (1 - F(eta)^N_max) d eta`` with F the distribution of maxima for
     bandwidth ``epsilon`` and ``N_max = N / sqrt(1 - epsilon^2)`` maxima in N zero-crossing cycles.
     For epsilon = 0 and N = 1000 this is 3.856 sqrt(m0): the "3.85" of PNA Vol. III (Table 19).
+
+    The integral is the trapezoid rule on 4001 points of [0, sqrt(2 ln N_max) + 8]. Only each
+    case's transition band is evaluated point by point: below it 1 - F^N is 1.0 to the last bit
+    (a cumulative sum of the weights), above it a 4-term series in N log F whose tail sums are
+    formed once per call. Cases go in blocks sorted by N, so no (cases x 4001) array is built
+    (equal to the plain trapezoid to ~1e-14; ``tests/unit/test_statistics.py``).
 
     Parameters
     ----------
@@ -176,12 +192,29 @@ def expected_maximum(n_cycles: np.ndarray | float, epsilon: float = 0.0, m0: np.
     n_max = n / math.sqrt(max(1.0 - epsilon**2, 1e-12))
     top = max(10.0, float(np.sqrt(2.0 * np.log(n_max.max()))) + 8.0)
     eta = np.linspace(0.0, top, 4001)
-    log_f = _log_cdf_of_maxima(eta, epsilon)
-    # 1 - F^N = -expm1(N log F): exact for F near 1 (the tail that sets the answer)
-    integrand = -np.expm1(n_max[..., None] * log_f)
-    # for epsilon > 0 the maxima can be negative: add int_{-inf}^0 -F^N (negligible for N >> 1)
-    value = np.trapezoid(integrand, eta, axis=-1)
-    return np.sqrt(np.asarray(m0, dtype=float)) * value
+    log_f = _log_cdf_of_maxima(eta, epsilon)  # nondecreasing (F is a distribution function)
+    c = trapezoid_weights(eta)
+    flat_sum = np.concatenate([[0.0], np.cumsum(c)])  # sum of c[:i]
+    powers = np.cumprod(np.broadcast_to(log_f, (4, eta.size)), axis=0) * c  # c log F^k, k = 1..4
+    # sum of c[i:] (log F)^k / k!, the series' coefficients of N^k (for 1 - F^N = -sum (N log F)^k / k!)
+    tail_sums = np.zeros((4, eta.size + 1))
+    tail_sums[:, :-1] = np.cumsum(powers[:, ::-1], axis=1)[:, ::-1] / np.array([1.0, 2.0, 6.0, 24.0])[:, None]
+    flat = n_max.reshape(-1)
+    order = np.argsort(flat, kind="stable")
+    value = np.empty(flat.size)
+    buffer = np.empty(MAXIMA_BLOCK * eta.size)
+    for start in range(0, flat.size, MAXIMA_BLOCK):  # blocks of cases, not one case at a time
+        idx = order[start:start + MAXIMA_BLOCK]
+        nb = flat[idx]
+        lo = max(int(np.searchsorted(log_f, _FLAT_BELOW / nb[0], side="right")) - 1, 0)  # the smallest N ends it
+        hi = max(int(np.searchsorted(log_f, -_SERIES_BELOW / nb[-1], side="left")), lo)  # the largest N starts it
+        x = buffer[: nb.size * (hi - lo)].reshape(nb.size, hi - lo)
+        np.multiply(nb[:, None], log_f[lo:hi], out=x)
+        np.expm1(x, out=x)  # 1 - F^N = -expm1(N log F): exact for F near 1 (the tail that sets the answer)
+        series = nb * (tail_sums[0, hi] + nb * (tail_sums[1, hi] + nb * (tail_sums[2, hi] + nb * tail_sums[3, hi])))
+        value[idx] = flat_sum[lo] - x @ c[lo:hi] - series
+    # for epsilon > 0 the maxima can be negative: int_{-inf}^0 -F^N is left out (negligible for N >> 1)
+    return np.sqrt(np.asarray(m0, dtype=float)) * value.reshape(n_max.shape)
 
 
 def expected_maximum_asymptotic(n_cycles: np.ndarray | float, m0: np.ndarray | float = 1.0) -> np.ndarray:

@@ -65,6 +65,46 @@ def test_interpolation_is_linear_between_headings_and_flags_the_uncomputed_range
     assert outside.tolist() == [False, True, False]
 
 
+def _interpolate_heading_by_extended_copy(values, headings_deg, targets_deg, parity):
+    """The former interpolate_heading (before 2026-12): RAOs copied over the mirrored headings and the
+    closed circle, then interpolated. The reference the gather of two bracketing headings must equal."""
+    h = np.mod(np.asarray(headings_deg, dtype=float), 360.0)
+    t = np.mod(np.asarray(targets_deg, dtype=float), 360.0)
+    mirror = np.mod(360.0 - h, 360.0)
+    new = np.array([not np.any(np.isclose(np.abs(((m - h) + 180.0) % 360.0 - 180.0), 0.0, atol=1e-6))
+                    for m in mirror])
+    ang = np.concatenate([h, mirror[new]])
+    ext = np.concatenate([values, parity[:, None, None, None] * values[:, :, new]], axis=2)
+    order = np.argsort(ang)
+    ang, ext = ang[order], ext[:, :, order]
+    ang_c = np.append(ang, ang[0] + 360.0)
+    ext_c = np.concatenate([ext, ext[:, :, :1]], axis=2)
+    t_shift = np.where(t < ang[0], t + 360.0, t)
+    j = np.clip(np.searchsorted(ang_c, t_shift, side="right") - 1, 0, ang.size - 1)
+    span = ang_c[j + 1] - ang_c[j]
+    w = np.where(span > 0.0, (t_shift - ang_c[j]) / np.where(span > 0.0, span, 1.0), 0.0)
+    return ext_c[:, :, j] * (1.0 - w)[None, None, :, None] + ext_c[:, :, j + 1] * w[None, None, :, None]
+
+
+@pytest.mark.parametrize("headings", [
+    HEADINGS,                                     # 0-180: every target beyond 180 takes mirrored headings
+    np.array([0.0, 40.0, 90.0, 135.0, 180.0, 200.0, 270.0, 330.0]),  # some mirrors computed, some not
+    np.array([100.0, 130.0, 170.0]),              # a partial range: gaps across 0 and 180
+    np.array([-30.0, 45.0, 380.0, 180.0]),        # headings off 0-360 and unsorted
+])
+def test_gathered_interpolation_equals_the_extended_copy_on_random_data(headings):
+    rng = np.random.default_rng(7)
+    vals = rng.normal(size=(6, 3, headings.size, 4)) + 1j * rng.normal(size=(6, 3, headings.size, 4))
+    targets = np.concatenate([rng.uniform(-400.0, 760.0, 300), headings, 360.0 - headings, [0.0, 180.0, 360.0]])
+    out, _ = interpolate_heading(vals, headings, targets, MIRROR_PARITY)
+    ref = _interpolate_heading_by_extended_copy(vals, headings, targets, MIRROR_PARITY)
+    assert out.shape == ref.shape == (6, 3, targets.size, 4)
+    np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
+    real, _ = interpolate_heading(vals.real[:1], headings, targets, np.ones(1))  # a real array (added resistance)
+    ref_real = _interpolate_heading_by_extended_copy(vals.real[:1], headings, targets, np.ones(1))
+    np.testing.assert_allclose(real, ref_real, rtol=1e-12, atol=1e-12)
+
+
 # ----------------------------------------------------------------------------- moments and statistics
 def test_unit_heave_in_long_crested_head_seas_has_the_wave_moments():
     # Heave RAO 1 at zero speed: the response is the wave. m0 = Hs^2/16 (the RAO range holds 99.7 %

@@ -58,6 +58,22 @@ def test_expected_maximum_of_one_rayleigh_amplitude_is_its_mean():
     assert expected_maximum(1.0, m0=9.0) == pytest.approx(3.0 * math.sqrt(math.pi / 2.0), rel=1e-5)
 
 
+@pytest.mark.parametrize("epsilon", [0.0, 0.3, 0.6, 0.95])
+def test_expected_maximum_in_bands_equals_the_plain_trapezoid_of_the_whole_integrand(epsilon):
+    # The flat part (1.0 exactly), the transition band and the series tail, in blocks of cases sorted
+    # by N, give the trapezoid of -expm1(N log F) on all 4001 points over all cases at once.
+    from solver.statistics import _log_cdf_of_maxima
+
+    rng = np.random.default_rng(3)
+    n = np.concatenate([[1.0, 1.3, 2.5, 10.0, 1e7], rng.uniform(200.0, 900.0, 299), 10.0 ** rng.uniform(0, 9, 200)])
+    m0 = rng.uniform(0.1, 4.0, n.size)
+    n_max = n / math.sqrt(1.0 - epsilon**2)
+    eta = np.linspace(0.0, max(10.0, math.sqrt(2.0 * math.log(n_max.max())) + 8.0), 4001)
+    plain = np.sqrt(m0) * np.trapezoid(-np.expm1(n_max[:, None] * _log_cdf_of_maxima(eta, epsilon)), eta, axis=-1)
+    np.testing.assert_allclose(expected_maximum(n, epsilon, m0), plain, rtol=1e-12)
+    assert expected_maximum(n.reshape(2, -1), epsilon, m0.reshape(2, -1)).shape == (2, n.size // 2)
+
+
 def test_expected_maximum_with_bandwidth_counted_in_zero_crossings_is_close_to_narrow_band():
     # Cartwright & Longuet-Higgins (1956): with N counted as zero up-crossings the bandwidth drops
     # out of the large-N expected maximum; at N = 1e4 it moves by < 1 % for eps = 0.6
