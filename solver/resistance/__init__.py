@@ -64,6 +64,7 @@ from .irregular import mean_added_resistance
 from .salvesen import salvesen
 from .snnm import snnm
 from .stawave2 import HEAD_SEA_SECTOR_DEG, stawave2
+from .validity import heading_speed_valid
 
 __all__ = [
     "GB_RELATIVE_VELOCITY",
@@ -131,6 +132,27 @@ def _sectional_drafts(hull, x_at: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore", divide="ignore"):
         d = np.where(breadth > 0, area / np.where(breadth > 0, breadth, 1.0), 0.0)
     return np.interp(x_at, hull.x, np.minimum(d, local))
+
+
+def _apply_heading_validity(raw: dict[str, np.ndarray], valid: dict[str, np.ndarray], speeds: np.ndarray,
+                            headings: np.ndarray, warnings: list[str]) -> None:
+    """Set ``valid`` False (and the value 0) where a method does not apply by heading and speed
+    (:mod:`.validity`: radiated-energy methods and Faltinsen's speed term for waves from abaft
+    the beam at speed), with one warning naming the methods and headings."""
+    named = []
+    for name in raw:
+        ok = np.broadcast_to(heading_speed_valid(name, speeds, headings), raw[name].shape)
+        if not ok.all():
+            named.append(name)
+            valid[name] = valid[name] & ok
+            raw[name] = np.where(ok, raw[name], 0.0)
+    if named:
+        aft = headings[np.cos(np.deg2rad(headings)) > 1e-9]
+        warnings.append(
+            f"{', '.join(named)}: not valid for waves from abaft the beam at speed (headings "
+            f"{', '.join(f'{h:g}' for h in aft)} deg at U > 0; valid = false, value 0): derived for waves from "
+            f"ahead, the radiated-energy factor -k cos(beta) / omega_e makes them a thrust there while measured "
+            f"added resistance is small and positive (solver.resistance.validity)")
 
 
 def _kyy_over_l(strip, lpp: float) -> float:
@@ -248,10 +270,6 @@ def added_resistance(
     wl = waterline(hull) if ("faltinsen_short_wave" in wanted or "combined" in wanted) else None
     if "faltinsen_short_wave" in wanted:
         raw["faltinsen_short_wave"] = faltinsen_short_wave(wl, speeds, headings, omega, rho=rho, g=g, draft=p.draft)
-        if np.any(speeds > 0) and np.any(np.cos(np.deg2rad(headings)) > 1e-9):
-            warnings.append("faltinsen_short_wave: the forward-speed term of Faltinsen et al. (1980) is derived for "
-                            "waves from ahead; for waves from abaft the beam it makes the stern thrust grow with "
-                            "2 omega U / g ('combined' uses the Liu & Papanikolaou 2020 form instead)")
     if "snnm" in wanted or "combined" in wanted:
         snnm_m, snnm_r = snnm(p, kyy, speeds, headings, omega, rho=rho, g=g)
     if "snnm" in wanted:
@@ -277,8 +295,9 @@ def added_resistance(
         parts["combined"] = {"motion_gerritsma_beukelman": np.where(re_ok, gb, 0.0), "motion": motion,
                              "reflection_bare": bare}
     raw = {name: np.broadcast_to(raw[name], shape).astype(float) for name in wanted}
-    sigma = {name: raw[name] / scale for name in wanted}
     valid = {name: valid.get(name, all_valid) for name in wanted}
+    _apply_heading_validity(raw, valid, speeds, headings, warnings)
+    sigma = {name: raw[name] / scale for name in wanted}
     return AddedResistanceResult(
         speed=speeds, heading_deg=headings, omega=omega, methods=raw, sigma_aw=sigma, valid=valid, parts=parts,
         recommended=RECOMMENDED if RECOMMENDED in wanted else wanted[0], beam=p.beam, lpp=p.lpp, warnings=warnings,

@@ -245,3 +245,49 @@ def test_every_method_vanishes_in_long_waves_on_the_s175(validation_dir):
     far = ratios >= 6.0
     r7 = ar.parts["salvesen"]["diffraction_r7"][..., far]
     assert np.all(np.abs(ar.methods["salvesen"][..., far]) <= 0.05 * np.abs(r7))
+
+
+#: lambda/L of the peak, S175 at Fn 0.15 / 0.25, head 180 / bow 150 / quartering 30 deg, per valid method as
+#: measured (issue 15; lambda/L step 0.05), beside the seed study (AQWA against Fujii's tank tests, quoted in
+#: issue 15): 1.0 / 1.1, 0.9 / 1.0, 0.7 / 0.7 (quartering much smaller than head seas). G&B and Salvesen are
+#: not valid at 30 deg with speed (solver.resistance.validity). Asserted within +-0.05 (one grid step).
+SEED_PEAKS = {180.0: (1.0, 1.1), 150.0: (0.9, 1.0), 30.0: (0.7, 0.7)}
+PEAK_POSITIONS = {
+    "gerritsma_beukelman": {180.0: (0.90, 1.10), 150.0: (0.85, 1.00)},
+    "salvesen": {180.0: (0.90, 1.10), 150.0: (0.85, 1.00)},
+    "boese": {180.0: (0.95, 1.15), 150.0: (0.90, 1.10), 30.0: (0.75, 0.80)},
+    "snnm": {180.0: (1.00, 1.15), 150.0: (0.90, 1.00), 30.0: (0.85, 1.00)},
+    "combined": {180.0: (0.95, 1.10), 150.0: (0.85, 1.00), 30.0: (0.90, 1.00)},
+}
+
+
+@pytest.fixture(scope="module")
+def s175_headings(validation_dir):
+    hull, p = load_reference_hull("s175", validation_dir)
+    mass = MassProperties(p["mass"], p["lcg"], p["vcg"], p["kxx"], p["kyy"], p["kzz"])
+    ratios = np.round(np.arange(0.3, 2.01, 0.05), 3)
+    speeds = np.array([0.15, 0.25]) * np.sqrt(G * hull.lpp)
+    st = solve_strip(hull, mass, speeds=speeds, headings_deg=list(SEED_PEAKS),
+                     omegas=np.sqrt(2 * np.pi * G / (ratios * hull.lpp)), rho=RHO, g=G)
+    return ratios, added_resistance(st, hull, rho=RHO, g=G)
+
+
+@pytest.mark.parametrize("method", sorted(PEAK_POSITIONS))
+def test_peak_positions_by_heading_beside_the_seed_study(s175_headings, method):
+    ratios, ar = s175_headings
+    for ih, heading in enumerate(SEED_PEAKS):
+        valid = ar.valid[method][:, ih]
+        if heading not in PEAK_POSITIONS[method]:
+            assert not valid.any()
+            continue
+        for si in range(2):
+            peak = ratios[np.argmax(ar.sigma_aw[method][si, ih])]
+            assert peak == pytest.approx(PEAK_POSITIONS[method][heading][si], abs=0.051), (heading, si)
+
+
+def test_quartering_peaks_are_much_smaller_than_head_seas(s175_headings):
+    # the seed study's finding; measured combined 30/180 deg peak ratio 0.24 (Fn 0.15), 0.26 (0.25)
+    _, ar = s175_headings
+    for name in ("combined", "snnm", "boese"):
+        head, quartering = ar.sigma_aw[name][:, 0].max(axis=-1), ar.sigma_aw[name][:, 2].max(axis=-1)
+        assert np.all(quartering < 0.4 * head), (name, quartering / head)
