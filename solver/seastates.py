@@ -341,17 +341,21 @@ def sea_state_results(
                 f"sea state '{name}': the RAO frequencies {omega[0]:g}-{omega[-1]:g} rad/s hold only "
                 f"{100 * captured:.1f} % of the wave energy; responses are underestimated")
 
-        # complex transfer functions of every response, (n_s, n_m, n_d, n_w)
-        tf: dict[str, np.ndarray] = {dof: raos[j] for j, dof in enumerate(DOFS)}
-        heading_grid = np.degrees(beta)
-        for p in pts:
-            for q, h in point_responses(raos, we, k, heading_grid, p, lcg=lcg, vcg=vcg, g=g).items():
-                tf[f"{p.name}.{q}"] = h
-
         kernel = moment_kernel(w_f, s_f, we_f, spreading.weights)  # (4, n_s, n_m, n_d, n_wf), shared by all
+        del we_f
+        heading_grid = np.degrees(beta)
+
+        def transfer_functions() -> Any:
+            """(name, complex transfer function (n_s, n_m, n_d, n_w)) of every response, a point's at a
+            time: only one point's responses are alive beside the kernel."""
+            yield from ((dof, raos[j]) for j, dof in enumerate(DOFS))
+            for p in pts:
+                for q, h in point_responses(raos, we, k, heading_grid, p, lcg=lcg, vcg=vcg, g=g).items():
+                    yield f"{p.name}.{q}", h
+
         stats: dict[str, dict[str, np.ndarray]] = {}
         spectra_out: dict[str, Any] = {}
-        for key, h in tf.items():  # ~6 + 12 per point responses, each vectorised over s, m, d, w
+        for key, h in transfer_functions():  # ~6 + 12 per point responses, each vectorised over s, m, d, w
             h2 = np.abs(h) ** 2
             h2_f = h2[..., i0] * (1.0 - frac) + h2[..., i0 + 1] * frac
             m = moments_from_kernel(h2_f, kernel, directions=True)  # m0, m1, m2, m4: (4, n_s, n_m)

@@ -74,11 +74,18 @@ def moment_kernel(
     base = np.asarray(wave_spectrum, dtype=float) * trapezoid_weights(omega)
     if weights is not None:
         base = np.asarray(weights, dtype=float)[:, None] * base
-    powers = {0: np.ones_like(we), 1: we}
-    for n in sorted(set(orders)):
+    base = np.broadcast_to(base, we.shape)
+    out = np.empty((len(orders), *we.shape))
+    powers: dict[int, np.ndarray] = {1: we}
+    for n in sorted(set(orders) - {0}):
         if n not in powers:
             powers[n] = powers[n // 2] * powers[n - n // 2]  # repeated products: far cheaper than float pow
-    return np.stack([np.broadcast_to(base * powers[n], we.shape) for n in orders])
+    for i, n in enumerate(orders):  # written into the stacked kernel: no per-order temporary
+        if n == 0:
+            out[i] = base
+        else:
+            np.multiply(base, powers[n], out=out[i])
+    return out
 
 
 def moments_from_kernel(rao_squared: np.ndarray, kernel: np.ndarray, directions: bool) -> np.ndarray:
