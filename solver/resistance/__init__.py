@@ -16,7 +16,9 @@ name                      method                                                
 ``combined``              (1 - alpha_d) G&B + alpha_d reflection asymptote            :mod:`.combined`
 ========================  ==========================================================  =========================
 
-``combined`` is the recommended one. Every method gives R_aw / zeta_a^2 in N/m^2 (``raw_per_zeta2``)
+``recommended`` is chosen by a rule on the measured evidence (:mod:`.recommendation`: the lowest
+mean absolute error over the measured cases among the methods valid at every heading and speed;
+``snnm`` on the Wigley I and KVLCC2 measurements we hold). Every method gives R_aw / zeta_a^2 in N/m^2 (``raw_per_zeta2``)
 and sigma_aw = R_aw / (rho g zeta_a^2 B^2 / L); positive = resistance. All are quadratic in the
 wave amplitude by construction (linear RAOs, second-order mean force), so R_aw = raw_per_zeta2 *
 zeta_a^2. Each method has a ``valid`` mask: it is False only where a method is not defined, and
@@ -64,6 +66,7 @@ from .irregular import mean_added_resistance
 from .salvesen import salvesen
 from .snnm import snnm
 from .stawave2 import HEAD_SEA_SECTOR_DEG, stawave2
+from .recommendation import MEASURED_ERRORS, choose_recommended
 from .validity import heading_speed_valid
 
 __all__ = [
@@ -77,7 +80,8 @@ __all__ = [
 
 GB_RELATIVE_VELOCITY = ("smith", "equivalent_wave")
 METHODS = ("gerritsma_beukelman", "salvesen", "boese", "faltinsen_short_wave", "snnm", "stawave2", "combined")
-RECOMMENDED = "combined"
+# by the rule of solver.resistance.recommendation on the measured evidence (issue 15)
+RECOMMENDED = choose_recommended(MEASURED_ERRORS, METHODS)
 
 
 @dataclass

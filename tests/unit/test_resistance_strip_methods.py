@@ -211,7 +211,7 @@ def test_combined_reaches_the_short_wave_asymptote(wigley_result):
 def test_wire_form_is_nested_lists_without_nan(wigley_result):
     ar, _ = wigley_result
     doc = ar.to_dict()
-    assert doc["recommended"] == "combined"
+    assert doc["recommended"] == "snnm"  # the rule of solver.resistance.recommendation (issue 15)
     for name, m in doc["methods"].items():
         arr = np.array(m["sigma_aw"])
         assert arr.shape == (2, 3, 11) and np.all(np.isfinite(arr)), name
