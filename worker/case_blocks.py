@@ -145,6 +145,8 @@ def merge_resistances(results: list[Any], index: list[np.ndarray]) -> Any:
         methods=cat("methods"), sigma_aw=cat("sigma_aw"), valid=cat("valid"),
         parts={m: {p: _along_headings([r.parts[m][p] for r in results], index, 1) for p in first.parts[m]}
                for m in first.parts},
+        spread={b: {q: _along_headings([r.spread[b][q] for r in results], index, 1) for q in first.spread[b]}
+                for b in first.spread},
         warnings=merge_warnings(r.warnings for r in results),
     )
 

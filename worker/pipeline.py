@@ -109,12 +109,16 @@ def sections_document(strip: Any) -> dict[str, Any]:
 def resistance_document(resistance: Any) -> dict[str, Any]:
     """``result["added_resistance"]`` without its normalisation: the recommended method and, per
     method, ``raw_per_zeta2`` (N/m^2), ``sigma_aw`` (-) and ``valid`` [s][h][w] as numpy arrays
-    (the names and order of ``AddedResistanceResult.to_dict``, which gives nested lists)."""
+    (the names and order of ``AddedResistanceResult.to_dict``, which gives nested lists), and
+    ``spread.{min,max}.{raw_per_zeta2,sigma_aw}``: per point, the smallest and largest value of the
+    methods valid there (solver.resistance.method_spread)."""
     return {"recommended": resistance.recommended, "methods": {
         name: {"raw_per_zeta2": np.asarray(raw, dtype=float),
                "sigma_aw": np.asarray(resistance.sigma_aw[name], dtype=float),
                "valid": np.asarray(resistance.valid[name], dtype=bool)}
-        for name, raw in resistance.methods.items()}}
+        for name, raw in resistance.methods.items()},
+        "spread": {bound: {q: np.asarray(v, dtype=float) for q, v in arrays.items()}
+                   for bound, arrays in resistance.spread.items()}}
 
 
 def _frequency_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,

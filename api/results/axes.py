@@ -22,7 +22,8 @@ import numpy as np
 #: pattern wins. In patterns an item of a list of objects (a sea state) is ``[]``.
 SECTION_AXES: dict[str, tuple[tuple[str, tuple[str, ...]], ...]] = {
     "raos": (("wavelength_ratio", ("omega",)), ("*", ("speed", "heading_deg", "omega"))),
-    "added_resistance": (("methods.*", ("speed", "heading_deg", "omega")),),
+    "added_resistance": (("methods.*", ("speed", "heading_deg", "omega")),
+                         ("spread.*", ("speed", "heading_deg", "omega"))),
     "sections": (("*", ("x", "speed", "heading_deg", "omega")),),
     "sea_states": (("[].operability.operable", ("speed", "heading_deg")),
                    ("[].operability.*", ()), ("[].spectrum.*", ()), ("[].*", ("speed",))),

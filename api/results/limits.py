@@ -18,6 +18,8 @@ from api.settings import MIB, Settings
 #: float64 arrays over (speed, heading, omega) in ``raos`` (omega_e, 6 x amplitude + phase,
 #: pitch and roll over k zeta, roll_damping.b44_viscous).
 RAO_ARRAYS = 16
+#: float64 arrays over (speed, heading, omega) of ``added_resistance.spread`` (min/max x raw/sigma, issue 15).
+SPREAD_ARRAYS = 4
 #: Bytes per case of one added-resistance method: raw_per_zeta2 and sigma_aw (float64) + valid (bool).
 METHOD_BYTES = 17
 #: Sectional coefficients kept with ``include_sections`` (a33_e ... b24_e).
@@ -37,7 +39,7 @@ def estimate_result_bytes(n_speeds: int, n_headings: int, n_omegas: int, *, n_me
     ``n_sections`` is the number of stations when ``include_sections`` is asked (else 0).
     """
     cases = n_speeds * n_headings * n_omegas
-    return cases * (8 * RAO_ARRAYS + METHOD_BYTES * n_methods + 8 * SECTION_ARRAYS * n_sections)
+    return cases * (8 * (RAO_ARRAYS + SPREAD_ARRAYS) + METHOD_BYTES * n_methods + 8 * SECTION_ARRAYS * n_sections)
 
 
 def result_size_errors(n_speeds: int, n_headings: int, n_omegas: int, options: Any, n_stations: int,

@@ -24,6 +24,14 @@ QUANTITIES: tuple[tuple[str, str, str], ...] = (
     ("added_resistance.methods.*.raw_per_zeta2", "N m-2", "mean added resistance per wave amplitude squared"),
     ("added_resistance.methods.*.sigma_aw", "1", "added resistance coefficient R_aw / (rho g zeta_a^2 B^2 / L)"),
     ("added_resistance.methods.*.valid", "1", "1 where the method is defined, 0 where not (value 0 there)"),
+    ("added_resistance.spread.min.raw_per_zeta2", "N m-2", "smallest mean added resistance per wave amplitude "
+     "squared of the methods valid at this point"),
+    ("added_resistance.spread.max.raw_per_zeta2", "N m-2", "largest mean added resistance per wave amplitude "
+     "squared of the methods valid at this point"),
+    ("added_resistance.spread.min.sigma_aw", "1", "smallest added resistance coefficient of the methods valid "
+     "at this point"),
+    ("added_resistance.spread.max.sigma_aw", "1", "largest added resistance coefficient of the methods valid "
+     "at this point"),
     ("sections.a*", "kg m-1", "sectional added mass per unit length"),
     ("sections.b*", "kg s-1 m-1", "sectional damping per unit length"),
     ("lookup_table.r_aw_per_hs2.*", "N m-2", "mean added resistance in irregular seas per significant wave "

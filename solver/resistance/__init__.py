@@ -73,9 +73,11 @@ __all__ = [
     "GB_RELATIVE_VELOCITY",
     "METHODS",
     "RECOMMENDED",
+    "SPREAD_EXCLUDED",
     "AddedResistanceResult",
     "added_resistance",
     "mean_added_resistance",
+    "method_spread",
 ]
 
 GB_RELATIVE_VELOCITY = ("smith", "equivalent_wave")
@@ -97,6 +99,8 @@ class AddedResistanceResult:
     parts : dict name -> dict of component arrays (N/m^2), e.g. motion / reflection parts.
     recommended : str;  beam, lpp : the B and L of the normalisation (m).
     warnings : list of str.
+    spread : {"min", "max"} -> {"raw_per_zeta2", "sigma_aw"} -> array: per point, the smallest and
+        largest value of the methods valid there (:func:`method_spread`).
     """
 
     speed: np.ndarray
@@ -110,6 +114,7 @@ class AddedResistanceResult:
     beam: float = 0.0
     lpp: float = 0.0
     warnings: list[str] = field(default_factory=list)
+    spread: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """Wire form (DESIGN.md ``added_resistance``): nested lists [s][h][w], no NaN."""
@@ -120,7 +125,31 @@ class AddedResistanceResult:
                 "sigma_aw": np.asarray(self.sigma_aw[name], dtype=float).tolist(),
                 "valid": np.asarray(self.valid[name], dtype=bool).tolist(),
             }
-        return {"recommended": self.recommended, "methods": out}
+        spread = {bound: {q: np.asarray(v, dtype=float).tolist() for q, v in arrays.items()}
+                  for bound, arrays in self.spread.items()}
+        return {"recommended": self.recommended, "methods": out, "spread": spread}
+
+
+#: methods left out of the spread: a short-wave asymptote (reflection only), not an estimate over
+#: the whole wave-length range, would set the minimum to ~0 wherever the motions matter
+SPREAD_EXCLUDED = frozenset({"faltinsen_short_wave"})
+
+
+def method_spread(raw: dict[str, np.ndarray], valid: dict[str, np.ndarray], recommended: str,
+                  scale: float) -> dict[str, dict[str, np.ndarray]]:
+    """Min and max over the valid methods per point (issue 15: where the methods disagree).
+
+    Every computed method except :data:`SPREAD_EXCLUDED` counts where its ``valid`` mask is True;
+    a point where none is valid gets the recommended value for both. Returns
+    {"min", "max"} -> {"raw_per_zeta2" (N/m^2), "sigma_aw" (-)}.
+    """
+    names = [m for m in raw if m not in SPREAD_EXCLUDED] or [recommended]
+    values = np.stack([raw[m] for m in names])
+    ok = np.stack([np.broadcast_to(valid[m], raw[m].shape) for m in names])
+    any_ok = ok.any(axis=0)
+    lo = np.where(any_ok, np.where(ok, values, np.inf).min(axis=0), raw[recommended])
+    hi = np.where(any_ok, np.where(ok, values, -np.inf).max(axis=0), raw[recommended])
+    return {"min": {"raw_per_zeta2": lo, "sigma_aw": lo / scale}, "max": {"raw_per_zeta2": hi, "sigma_aw": hi / scale}}
 
 
 def _sectional_drafts(hull, x_at: np.ndarray) -> np.ndarray:
@@ -302,7 +331,9 @@ def added_resistance(
     valid = {name: valid.get(name, all_valid) for name in wanted}
     _apply_heading_validity(raw, valid, speeds, headings, warnings)
     sigma = {name: raw[name] / scale for name in wanted}
+    recommended = RECOMMENDED if RECOMMENDED in wanted else wanted[0]
     return AddedResistanceResult(
         speed=speeds, heading_deg=headings, omega=omega, methods=raw, sigma_aw=sigma, valid=valid, parts=parts,
-        recommended=RECOMMENDED if RECOMMENDED in wanted else wanted[0], beam=p.beam, lpp=p.lpp, warnings=warnings,
+        recommended=recommended, beam=p.beam, lpp=p.lpp, warnings=warnings,
+        spread=method_spread(raw, valid, recommended, scale),
     )
