@@ -67,7 +67,9 @@ class WorkerProcess:
         self._log = open(log_path, "ab")  # noqa: SIM115 - closed in stop()/kill()
         # only the settings the test gives: none of this process's SEAKEEP_* leak in
         inherited = {k: v for k, v in os.environ.items() if not k.startswith("SEAKEEP_")}
-        full_env = {**inherited, **env, "PYTHONUNBUFFERED": "1"}
+        # no plot pre-rendering after each success unless a test asks (1-2 s of matplotlib per job;
+        # the pre-render has unit tests, the browser tests run it through seakeep serve)
+        full_env = {**inherited, "SEAKEEP_PLOT_PRERENDER_S": "0", **env, "PYTHONUNBUFFERED": "1"}
         self.proc = subprocess.Popen(
             [sys.executable, str(self.script), "worker", "--pool", pool,
              "--concurrency", str(concurrency), "--loglevel", "info"],
