@@ -102,7 +102,7 @@ def test_progress_callback_cancels_the_run(case):
 
 
 def test_unknown_kind_names_the_field(case):
-    bad = dict(case, analysis={"kind": "lookup_table", "options": {}})
+    bad = dict(case, analysis={"kind": "no_such_kind", "options": {}})
     with pytest.raises(SolverError) as err:
         run_case(bad)
     assert err.value.pointer == "/analysis/kind"
