@@ -30,6 +30,7 @@ import numpy as np
 from .errors import SolverError, join_pointer
 from .points import POINT_QUANTITIES, Point, point_responses, points_from_dicts
 from .resistance.irregular import mean_added_resistance
+from .resistance.spread import SPREAD_EXCLUDED
 from .spectra import spectrum_from_dict
 from .spreading import spreading_from_dict
 from .statistics import (
@@ -424,6 +425,7 @@ def sea_state_results(
         if ar_methods:
             mean_raw: dict[str, Any] = {}
             per_hs2: dict[str, Any] = {}
+            means: list[np.ndarray] = []  # of the methods that count in the spread, NaN where not defined
             for method, raw in ar_methods.items():
                 r_i, _ = interpolate_heading(np.asarray(raw, dtype=float)[None], headings, dirs[0], np.ones(1))
                 v = ar_valid.get(method)
@@ -433,6 +435,8 @@ def sea_state_results(
                                                       valid=v_i, refinement=refinement)
                 mean_raw[method] = _to_json(mean)
                 per_hs2[method] = _to_json(mean / spectrum.hs**2) if spectrum.hs > 0 else _to_json(mean * np.nan)
+                if method not in SPREAD_EXCLUDED:
+                    means.append(np.where(defined, mean, np.nan))
                 if not np.all(defined):
                     entry_warnings.append(
                         f"sea state '{name}': mean added resistance by '{method}' is not defined (null) at speeds "
@@ -440,6 +444,12 @@ def sea_state_results(
                         f"sea state's directions")
             entry["mean_added_resistance"] = mean_raw
             entry["mean_added_resistance_per_hs2"] = per_hs2
+            if means:  # issue 15: where the methods disagree (null where none is defined)
+                stack = np.stack(means)
+                lo, hi = np.where(np.isnan(stack), np.inf, stack).min(axis=0), np.where(np.isnan(stack), -np.inf,
+                                                                                        stack).max(axis=0)
+                entry["mean_added_resistance_spread"] = {"min": _to_json(np.where(np.isfinite(lo), lo, np.nan)),
+                                                         "max": _to_json(np.where(np.isfinite(hi), hi, np.nan))}
 
         entry["operability"] = _operability(criteria, stats, events, speed, headings)
         if include_spectra:

@@ -32,6 +32,10 @@ QUANTITIES: tuple[tuple[str, str, str], ...] = (
      "at this point"),
     ("added_resistance.spread.max.sigma_aw", "1", "largest added resistance coefficient of the methods valid "
      "at this point"),
+    ("sea_states.*.mean_added_resistance_spread.min", "N", "smallest mean added resistance in the sea state of "
+     "the methods defined there"),
+    ("sea_states.*.mean_added_resistance_spread.max", "N", "largest mean added resistance in the sea state of "
+     "the methods defined there"),
     ("sections.a*", "kg m-1", "sectional added mass per unit length"),
     ("sections.b*", "kg s-1 m-1", "sectional damping per unit length"),
     ("lookup_table.r_aw_per_hs2.*", "N m-2", "mean added resistance in irregular seas per significant wave "

@@ -73,3 +73,24 @@ def test_wire_form_and_named_axes_carry_the_spread(solved):
             leaf = leaves[f"spread.{bound}.{q}"]
             assert [name for name, _ in leaf.axes] == ["speed", "heading_deg", "omega"]
             assert describe(f"added_resistance.spread.{bound}.{q}")[0] == ("N m-2" if q == "raw_per_zeta2" else "1")
+
+
+def test_sea_state_means_carry_the_spread_of_the_defined_methods():
+    from worker.pipeline import run_case
+
+    spec = json.loads(CASE.read_text())
+    spec["points"] = []
+    spec["conditions"] = {"speeds": [0.0, 7.7167], "headings_deg": [0, 90, 180],
+                          "omegas": np.linspace(0.2, 2.0, 30).tolist()}
+    spec["sea_states"] = [{"name": n, "spectrum": "jonswap", "hs": 3.0, "tp": 8.0, "gamma": 3.3, "heading_deg": h}
+                          for n, h in (("head", 180), ("following", 0))]
+    spec["analysis"] = {"kind": "frequency_domain", "options": {}}
+    result = run_case(spec)
+    for state in result["sea_states"]:
+        spread, means = state["mean_added_resistance_spread"], state["mean_added_resistance"]
+        for i in range(2):
+            defined = [v[i] for m, v in means.items() if m not in SPREAD_EXCLUDED and v[i] is not None]
+            assert spread["min"][i] == pytest.approx(min(defined), rel=1e-12)
+            assert spread["max"][i] == pytest.approx(max(defined), rel=1e-12)
+            assert spread["min"][i] <= means[result["added_resistance"]["recommended"]][i] <= spread["max"][i]
+    assert describe("sea_states.head.mean_added_resistance_spread.min")[0] == "N"
