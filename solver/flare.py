@@ -16,6 +16,7 @@ draft and linear (small-amplitude) response.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
@@ -24,7 +25,8 @@ from .errors import SolverError
 from .hull import Hull, Station, build_hull
 from .mass import MassProperties
 
-__all__ = ["DEFAULT_FLARE_DEG", "extend_sides", "flare_variant", "flare_study"]
+__all__ = ["DEFAULT_FLARE_DEG", "StudyRuns", "assemble_study", "extend_sides", "flare_study", "flare_variant",
+           "run_block", "study_runs"]
 
 #: flare changes of Fang, Lee & Huang (2013), degrees
 DEFAULT_FLARE_DEG = (-5.0, 3.0, 5.0, 7.0, 10.0, 15.0)
@@ -134,7 +136,25 @@ def flare_variant(
     return build_hull(name, hull.lpp, hull.draft, hull.trim, stations)
 
 
-def flare_study(
+@dataclass(frozen=True)
+class StudyRuns:
+    """The run list of a flare study: every hull (the original first, then each flare change) at
+    every amplitude and wave frequency, flattened hull-major then amplitude then frequency (the
+    order of ``[f][a][w]``), so that any block ``start:stop`` of it can run on its own."""
+
+    flare_deg: list[float]
+    amplitudes: list[float]
+    omegas: list[float]
+    cases: list[dict]
+    labels: list[str]
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """(hulls incl. the original, amplitudes, frequencies)."""
+        return 1 + len(self.flare_deg), len(self.amplitudes), len(self.omegas)
+
+
+def study_runs(
     hull: Hull,
     mass: MassProperties,
     *,
@@ -148,47 +168,14 @@ def flare_study(
     x_start: float | None = None,
     x_full: float | None = None,
     deck_z: float | None = None,
-    progress: Callable[[float, str], None] | None = None,
     **simulate_options,
-) -> dict:
-    """Total quasi-mean added resistance of flare variants against the original hull.
+) -> StudyRuns:
+    """The checked run list of :func:`flare_study` (same parameters): one
+    :func:`solver.timedomain.simulate` case per (hull, amplitude, frequency).
 
-    Runs :func:`solver.timedomain.simulate` for the original hull and every
-    :func:`flare_variant` at every amplitude and wave frequency (Fang, Lee & Huang 2013,
-    section 4, Tables 4-6), all through :func:`solver.timedomain.simulate_many` (runs of the
-    same length advanced together) with one section cache (solutions kept per contour: the
-    variants' shared aft body and underwater levels are solved once).
-
-    Parameters
-    ----------
-    hull, mass
-        Original hull and its loading.
-    flare_deg : sequence of float
-        Flare changes (deg).
-    amplitudes : sequence of float
-        Wave amplitudes (m).
-    omegas : sequence of float
-        Wave frequencies (rad/s).
-    speed : float
-        m/s.
-    x_start, x_full, deck_z
-        See :func:`flare_variant`; ``deck_z`` applies to the original hull as well, so the
-        variants differ from it by the flare only.
-    progress : callable(fraction, message), optional
-        Called through the runs; an exception it raises propagates (cancellation).
-    **simulate_options
-        Passed to :func:`solver.timedomain.simulate` (duration, dt, method, ...).
-
-    Returns
-    -------
-    dict
-        ``flare_deg``, ``amplitudes``, ``omegas``, ``sigma_quasi_mean`` [f][a][w],
-        ``increase_pct`` [f][a][w] = 100 (R_f / R_0 - 1) (None where R_0 = 0), ``quasi_mean_added_resistance``
-        [f][a][w] (N), ``original`` {``sigma_quasi_mean``, ``quasi_mean_added_resistance``} [a][w],
-        ``warnings``.
-    """
+    Raises :class:`SolverError` naming the option entry that is out of range."""
     from .sections import SectionCache
-    from .timedomain import encounter_frequency, simulate_many  # late: the time domain imports this module
+    from .timedomain import encounter_frequency  # late: the time domain imports this module
 
     flares = [float(f) for f in flare_deg]
     amps = [float(a) for a in amplitudes]
@@ -206,10 +193,6 @@ def flare_study(
         encounter_frequency(w, heading_deg, speed, g, pointer=f"/analysis/options/omegas/{j}")
     geo = dict(x_start=x_start, x_full=x_full, deck_z=deck_z)
     hulls = [flare_variant(hull, 0.0, **geo)] + [flare_variant(hull, f, **geo) for f in flares]
-    n_runs = len(hulls) * len(amps) * len(oms)
-    sigma = np.empty((len(hulls), len(amps), len(oms)))
-    force = np.empty_like(sigma)
-    warnings: list[str] = []
     # the section solutions are kept per contour: the variants' aft body and their levels below
     # the calm waterline are solved once
     if "section_solver" not in simulate_options:
@@ -222,28 +205,98 @@ def flare_study(
                                   rho=rho, g=g, **simulate_options))
                 label = "original" if i == 0 else f"flare {flares[i - 1]:+g} deg"
                 labels.append(f"{label}, a = {a:g} m, omega = {w:g} rad/s")
+    return StudyRuns(flares, amps, oms, cases, labels)
+
+
+def run_block(runs: StudyRuns, start: int, stop: int,
+              progress: Callable[[float, str], None] | None = None) -> dict[str, np.ndarray]:
+    """Runs ``start:stop`` of ``runs``, all through :func:`solver.timedomain.simulate_many` (runs
+    of the same length advanced together as one array problem).
+
+    Returns ``sigma_quasi_mean`` (-) and ``quasi_mean_added_resistance`` (N), one value per run,
+    and ``warnings`` (str, each prefixed by its run's label)."""
+    from .timedomain import simulate_many
+
+    n = len(runs.cases)
 
     def sub(fraction: float, message: str) -> None:
-        progress(fraction, f"flare study ({n_runs} runs): {message}")
+        progress(fraction, f"flare study (runs {start + 1}-{stop} of {n}): {message}")
 
-    # all runs of the same length advance together as one array problem (simulate_many)
-    results = simulate_many(cases, progress=sub if progress is not None else None)
-    for r, (res, label) in enumerate(zip(results, labels)):
-        sigma.flat[r] = res.sigma_quasi_mean
-        force.flat[r] = res.quasi_mean_added_resistance
-        warnings.extend(f"{label}: {m}" for m in res.warnings)
+    results = simulate_many(runs.cases[start:stop], progress=sub if progress is not None else None)
+    warnings = [f"{label}: {m}" for res, label in zip(results, runs.labels[start:stop]) for m in res.warnings]
+    return {"sigma_quasi_mean": np.array([r.sigma_quasi_mean for r in results], dtype=float),
+            "quasi_mean_added_resistance": np.array([r.quasi_mean_added_resistance for r in results], dtype=float),
+            "warnings": np.array(warnings, dtype=str)}
+
+
+def assemble_study(runs: StudyRuns, sigma: np.ndarray, force: np.ndarray, warnings: Sequence[str]) -> dict:
+    """The study document of :func:`flare_study` from every run's values (flat, in run order)."""
+    sigma = np.asarray(sigma, dtype=float).reshape(runs.shape)
+    force = np.asarray(force, dtype=float).reshape(runs.shape)
     with np.errstate(divide="ignore", invalid="ignore"):
         increase = 100.0 * (force[1:] / force[:1] - 1.0)
     # JSON has no NaN/inf: no percentage where the original hull has no added resistance
     increase_list = np.where(np.isfinite(increase), increase, np.nan).tolist()
     increase_list = [[[None if math.isnan(v) else v for v in row] for row in plane] for plane in increase_list]
     return {
-        "flare_deg": flares,
-        "amplitudes": amps,
-        "omegas": oms,
+        "flare_deg": runs.flare_deg,
+        "amplitudes": runs.amplitudes,
+        "omegas": runs.omegas,
         "sigma_quasi_mean": sigma[1:].tolist(),
         "increase_pct": increase_list,
         "quasi_mean_added_resistance": force[1:].tolist(),
         "original": {"sigma_quasi_mean": sigma[0].tolist(), "quasi_mean_added_resistance": force[0].tolist()},
-        "warnings": warnings,
+        "warnings": [str(w) for w in warnings],
     }
+
+
+def flare_study(
+    hull: Hull,
+    mass: MassProperties,
+    *,
+    progress: Callable[[float, str], None] | None = None,
+    **options,
+) -> dict:
+    """Total quasi-mean added resistance of flare variants against the original hull.
+
+    Runs :func:`solver.timedomain.simulate` for the original hull and every
+    :func:`flare_variant` at every amplitude and wave frequency (Fang, Lee & Huang 2013,
+    section 4, Tables 4-6), all through :func:`solver.timedomain.simulate_many` (runs of the
+    same length advanced together) with one section cache (solutions kept per contour: the
+    variants' shared aft body and underwater levels are solved once). In three steps that a
+    service may spread over processes: :func:`study_runs` (the run list), :func:`run_block`
+    (any block of it), :func:`assemble_study`.
+
+    Parameters
+    ----------
+    hull, mass
+        Original hull and its loading.
+    flare_deg : sequence of float
+        Flare changes (deg).
+    amplitudes : sequence of float
+        Wave amplitudes (m).
+    omegas : sequence of float
+        Wave frequencies (rad/s).
+    speed : float
+        m/s.
+    heading_deg, rho, g
+        deg, kg/m^3, m/s^2.
+    x_start, x_full, deck_z
+        See :func:`flare_variant`; ``deck_z`` applies to the original hull as well, so the
+        variants differ from it by the flare only.
+    progress : callable(fraction, message), optional
+        Called through the runs; an exception it raises propagates (cancellation).
+    **options
+        The rest is passed to :func:`solver.timedomain.simulate` (duration, dt, method, ...).
+
+    Returns
+    -------
+    dict
+        ``flare_deg``, ``amplitudes``, ``omegas``, ``sigma_quasi_mean`` [f][a][w],
+        ``increase_pct`` [f][a][w] = 100 (R_f / R_0 - 1) (None where R_0 = 0), ``quasi_mean_added_resistance``
+        [f][a][w] (N), ``original`` {``sigma_quasi_mean``, ``quasi_mean_added_resistance``} [a][w],
+        ``warnings``.
+    """
+    runs = study_runs(hull, mass, **options)
+    out = run_block(runs, 0, len(runs.cases), progress)
+    return assemble_study(runs, out["sigma_quasi_mean"], out["quasi_mean_added_resistance"], out["warnings"])

@@ -1,6 +1,6 @@
-"""The sweeper's rules for lookup-table chunks (worker.lookup_chunks), one pass at a time.
+"""The sweeper's rules for the chunks of fanned-out jobs (worker.fanout), one pass at a time.
 
-A fanned-out ``lookup_table`` job (one with ``lookup_chunks`` rows) is alive while its chunks
+A fanned-out job (``lookup_table``, ``flare_study``) (one with ``lookup_chunks`` rows) is alive while its chunks
 are: :func:`fanned_out` lets :func:`worker.sweeper.sweep` leave such a parent to these rules
 instead of its stale and hung rules (the parent task ended after the fan-out; the chunks beat
 for it). Per pass, as the job rules do, each change a compare-and-set on what was read:
@@ -37,7 +37,7 @@ def fanned_out() -> Any:
 def sweep_chunks(settings: Settings, now: datetime, *, broker_was_reset: bool = False,
                  send: Callable[[str, int], None] | None = None, stale_rule: bool = True) -> dict[str, int]:
     """One pass of the chunk rules; returns how many chunks (or jobs) each rule changed."""
-    from worker.lookup_chunks import assemble, send_chunks
+    from worker.fanout import FANOUT_KINDS, assemble, send_chunks
     from worker.sweeper import requeue_queued_after_s, resend_due
 
     stale_before = now - timedelta(seconds=settings.heartbeat_stale_s)
@@ -45,7 +45,7 @@ def sweep_chunks(settings: Settings, now: datetime, *, broker_was_reset: bool = 
     to_send: list[tuple[str, int]] = []
     with session_scope(settings) as session:
         parents = session.execute(select(Job.id, Job.cancel_requested)
-                                  .where(Job.status == "running", Job.kind == "lookup_table", fanned_out())).all()
+                                  .where(Job.status == "running", Job.kind.in_(FANOUT_KINDS), fanned_out())).all()
         running = {job_id for job_id, cancel in parents if not cancel}
         for job_id, cancel in parents:
             if cancel and session.execute(update(Job).where(Job.id == job_id, Job.status == "running")

@@ -276,26 +276,41 @@ def _time_domain(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: fl
                               + _held_note(options))
 
 
-def _flare_study(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
-                 progress: Progress, result: dict[str, Any], methods: dict[str, str]) -> None:
-    from solver.flare import DEFAULT_FLARE_DEG, flare_study
+def flare_runs(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float) -> Any:
+    """The checked run list (:class:`solver.flare.StudyRuns`) of a ``flare_study`` case: what a
+    one-process run runs at once and the service spreads over its workers (worker.fanout)."""
+    from solver.flare import DEFAULT_FLARE_DEG, study_runs
 
     options = dict((spec.get("analysis") or {}).get("options") or {})
     for name in ("amplitudes", "omegas"):
         if not options.get(name) or not isinstance(options[name], list):
             raise SolverError(f"/analysis/options/{name}", f"a flare_study needs options.{name} (a non-empty list)")
-    study = flare_study(
+    return study_runs(
         hull, mass,
         flare_deg=options.get("flare_deg", list(DEFAULT_FLARE_DEG)),
         amplitudes=options["amplitudes"], omegas=options["omegas"],
         speed=float(options.get("speed", 0.0)), rho=rho, g=g,
         method=options.get("section_method", "frank"), section_cache=SECTION_CACHE,
-        progress=_scaled(progress, 0.05, 0.95),
         **_typed_options(options, FLARE_OPTIONS), **_typed_options(options, SIMULATE_OPTIONS),
     )
+
+
+def flare_section(spec: dict[str, Any], study: dict[str, Any], result: dict[str, Any], methods: dict[str, str]) -> None:
+    """Put a study document (:func:`solver.flare.assemble_study`) into the result."""
+    options = dict((spec.get("analysis") or {}).get("options") or {})
     result["warnings"] += list(study.pop("warnings", []))
     result["flare_study"] = study
     methods["flare_study"] = "time domain per bow-flare variant (Fang, Lee & Huang 2013)" + _held_note(options)
+
+
+def _flare_study(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
+                 progress: Progress, result: dict[str, Any], methods: dict[str, str]) -> None:
+    from solver.flare import assemble_study, run_block
+
+    runs = flare_runs(spec, hull, mass, rho, g)
+    out = run_block(runs, 0, len(runs.cases), _scaled(progress, 0.05, 0.95))
+    flare_section(spec, assemble_study(runs, out["sigma_quasi_mean"], out["quasi_mean_added_resistance"],
+                                       out["warnings"]), result, methods)
 
 
 def _lookup_table(spec: dict[str, Any], hull: Hull, mass: MassProperties, rho: float, g: float,
@@ -415,6 +430,16 @@ def run_case_arrays(spec: dict[str, Any], progress: Progress | None = None) -> d
         raise SolverError("/analysis/kind", f"analysis kind {kind!r} is not available in this version "
                           f"(available: {', '.join(KINDS)})")
     report(0.0, "reading the hull")
+    hull, mass, result, methods = case_head(spec, rho, g)
+    report(0.05, "hydrostatics done")
+    KINDS[kind](spec, hull, mass, rho, g, report, result, methods)
+    report(1.0, "done")
+    return case_tail(spec, kind, result, methods, time.perf_counter() - started)
+
+
+def case_head(spec: dict[str, Any], rho: float, g: float) -> tuple[Hull, MassProperties, dict[str, Any], dict[str, str]]:
+    """Hull, mass, and the start of the result (hydrostatics, mass, the case's warnings) and of
+    its methods note: what every kind's result begins with."""
     hull = hull_from_dict(spec["hull"], pointer="/hull")
     mass_doc = spec.get("mass") or {}
     hydro = hydrostatics(hull, vcg=float(mass_doc.get("vcg", hull.draft)), rho=rho, g=g,
@@ -426,10 +451,12 @@ def run_case_arrays(spec: dict[str, Any], progress: Progress | None = None) -> d
         "warnings": list(hull.warnings) + list(hydro.warnings) + equilibrium_warnings(mass_doc, mass, hydro)
         + point_warnings(spec.get("points"), hull),
     }
-    methods: dict[str, str] = {"hydrostatics": "Simpson integration of the station offsets"}
-    report(0.05, "hydrostatics done")
-    KINDS[kind](spec, hull, mass, rho, g, report, result, methods)
-    report(1.0, "done")
+    return hull, mass, result, {"hydrostatics": "Simpson integration of the station offsets"}
+
+
+def case_tail(spec: dict[str, Any], kind: str, result: dict[str, Any], methods: dict[str, str],
+              elapsed_s: float) -> dict[str, Any]:
+    """The end of every result: warnings said once, the provenance."""
     # The same remark from several stages is said once.
     result["warnings"] = list(dict.fromkeys(result["warnings"]))
     result["provenance"] = {
@@ -437,6 +464,6 @@ def run_case_arrays(spec: dict[str, Any], progress: Progress | None = None) -> d
         "spec_hash": spec_hash(spec),
         "kind": kind,
         "methods": methods,
-        "elapsed_s": round(time.perf_counter() - started, 4),
+        "elapsed_s": round(elapsed_s, 4),
     }
     return result

@@ -41,7 +41,7 @@ from celery.worker.request import Request
 from api.db.session import is_unavailable
 from api.results.limits import ResultTooLarge, check_result_size
 from api.settings import Settings, get_settings
-from worker import lifecycle, lookup_chunks  # noqa: F401 - lookup_chunks registers seakeep.run_lookup_chunk
+from worker import fanout, lifecycle  # fanout registers seakeep.run_chunk
 from worker.celery_app import RUN_JOB_TASK
 from worker.runner import Outcome, internal_error, run_spec, time_limit_error
 
@@ -144,8 +144,8 @@ def execute_job(job_id: str, settings: Settings | None = None,
         if job is None:
             return "skipped"
         attempt, spec, kind = job.attempts, job.spec, job.kind
-    if kind == "lookup_table":  # fan-out into chunk tasks (worker.lookup_chunks)
-        return lookup_chunks.start(job_id, attempt, spec, settings)
+    if kind in fanout.FANOUT_KINDS:  # fan-out into chunk tasks (worker.fanout)
+        return fanout.start(job_id, attempt, kind, spec, settings)
 
     from worker import pipeline
 
