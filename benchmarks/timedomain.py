@@ -23,7 +23,8 @@ top slope), head waves, Fn 0.25, lambda/L = 1.1 (the peak of the added resistanc
 
 Run: ``OPENBLAS_NUM_THREADS=1 taskset -c 0 .venv/bin/python benchmarks/timedomain.py [pressure|salvesen|fang2013]``
 (``pressure``, ``salvesen``: F_A(t) by that definition, ``added_resistance=...``; default the
-radiated energy; ``fang2013``: section 5 only)
+radiated energy; ``fang2013``: section 5 only; ``fanout [N]``: the 63-run grid as the flare_study
+job's chunks on 1 then N worker processes, without ``taskset``)
 (SEAKEEP_VALIDATION_DIR if the reference data are not in ../shared/validation): the issue's
 target (one run < 2 s) is for ONE core. Prints wall and CPU time per phase with the machine
 load and the cores/threads the process may use (CPU time is the figure other load inflates
@@ -260,8 +261,46 @@ def _fang2013() -> None:
           f"({grid.wall / n_runs:.2f} s wall, {grid.cpu / n_runs:.2f} s CPU per run)")
 
 
+def _grid_chunk(block: tuple[int, int]) -> float:
+    """One chunk of the paper's grid in a worker process (the run list rebuilt there, as a
+    Celery worker does from the job's spec): its CPU time, s."""
+    from solver.flare import run_block
+    from worker.flare_chunks import _head
+
+    started = time.process_time()
+    run_block(_head(_GRID_SPEC)[0], *block)
+    return time.process_time() - started
+
+
+_GRID_SPEC: dict = {}
+
+
+def _fang2013_fanout(workers: int) -> None:
+    """The paper's full grid (63 runs) as the flare_study job's chunks (worker.flare_chunks: 3 runs
+    each) on one process, then spread over ``workers`` processes (the chunk numerics of the
+    Celery workers; broker and database round trips excluded, ~0.1 s per chunk)."""
+    import json
+    import multiprocessing
+
+    from worker.flare_chunks import blocks
+
+    spec = json.loads((ROOT / "examples" / "fang2013-flare-study-case.json").read_text())
+    spec["analysis"]["options"]["omegas"] = [0.384, 0.478, 0.638]
+    _GRID_SPEC.update(spec)
+    chunks = blocks(spec)
+    ctx = multiprocessing.get_context("fork")
+    for n in (1, workers):
+        with Phase() as ph, ctx.Pool(n) as pool:
+            cpu = sum(pool.map(_grid_chunk, chunks, chunksize=1))
+        print(f"the paper's full grid: 63 runs in {len(chunks)} chunks on {n} worker process(es): {ph.wall:.1f} s wall, "
+              f"{cpu:.1f} s CPU in the workers; load average {os.getloadavg()[0]:.2f} (1 min)")
+
+
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["fang2013"]:
+    if sys.argv[1:2] == ["fanout"]:
+        print(f"load average {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
+        _fang2013_fanout(int(sys.argv[2]) if len(sys.argv) > 2 else 2)
+    elif sys.argv[1:2] == ["fang2013"]:
         print(f"load average {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
         _fang2013()
     else:

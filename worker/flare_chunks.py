@@ -28,9 +28,10 @@ from api.results.arrays import decode
 from api.results.store import add_result
 from worker.fanout import FanoutKind
 
-#: Runs per chunk: three, so the paper's 63-run grid is 21 chunks (two workers share it to
-#: within one chunk) and each chunk still advances a few runs together (simulate_many).
-RUNS_PER_CHUNK = 3
+#: Runs per chunk: nine (one hull of the paper's grid): a chunk advances its runs together
+#: (simulate_many) and reuses its hull's sections; 3-run chunks cost twice the CPU (63-run grid:
+#: 34 s against 18 s in chunks of 9; benchmarks/timedomain.py fanout).
+RUNS_PER_CHUNK = 9
 PREFIX = "flare_study.runs"
 SIGMA, FORCE, WARNINGS = (f"{PREFIX}.{n}" for n in ("sigma_quasi_mean", "quasi_mean_added_resistance", "warnings"))
 

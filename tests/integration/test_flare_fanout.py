@@ -2,7 +2,7 @@
 (worker.fanout, worker.flare_chunks): the same result document as a one-process run.
 
 The paper's ship (examples/fang2013-flare-study-case.json) with 3 flare changes at one
-amplitude and 3 frequencies: 4 hulls x 3 = 12 runs, 4 chunks of 3 runs.
+amplitude and 3 frequencies: 4 hulls x 3 = 12 runs, chunks of 9 runs: 2 chunks.
 """
 from __future__ import annotations
 
@@ -69,10 +69,10 @@ def test_fanned_out_flare_study_equals_a_one_process_run_and_both_workers_took_p
         chunks = session.scalars(select(LookupChunk).where(LookupChunk.job_id == job_id)).all()
         spec = session.get(Job, job_id).spec  # as stored (validated, speeds in m/s)
         scratch = session.scalar(select(func.count()).select_from(ResultArray).where(ResultArray.job_id == job_id))
-    assert len(chunks) == 4 and all(c.status == "done" for c in chunks)
+    assert len(chunks) == 2 and all(c.status == "done" for c in chunks)
     assert len({c.worker for c in chunks}) == 2, [c.worker for c in chunks]
     assert scratch == 0  # the per-run arrays are dropped once assembled
-    assert [c["runs"] for c in fanned["provenance"].pop("chunks")] == [[0, 3], [3, 6], [6, 9], [9, 12]]
+    assert [c["runs"] for c in fanned["provenance"].pop("chunks")] == [[0, 9], [9, 12]]
 
     local = json.loads(json.dumps(run_case(spec)))  # what one process gives (seakeep solve), as JSON
     for doc in (local, fanned):
@@ -81,6 +81,6 @@ def test_fanned_out_flare_study_equals_a_one_process_run_and_both_workers_took_p
     assert a.keys() == b.keys()
     numbers = [p for p, v in a.items() if isinstance(v, float)]
     assert {p: v for p, v in a.items() if p not in numbers} == {p: v for p, v in b.items() if p not in numbers}
-    # the same runs, each chunk advancing 3 of them together instead of 12: equal to round-off
+    # the same runs, each chunk advancing up to 9 of them together instead of 12: equal to round-off
     np.testing.assert_allclose([b[p] for p in numbers], [a[p] for p in numbers], rtol=1e-12, atol=0.0)
     assert len(fanned["flare_study"]["increase_pct"]) == 3
