@@ -84,6 +84,9 @@ PROBLEMS: dict[int, dict[str, Any]] = {
     415: problem_doc("the body is not JSON: send Content-Type: application/json", headers={
         "Accept-Post": "the media type the route accepts: application/json"}),
     422: problem_doc("invalid input: errors[] point at the fields (pointer) or parameters (parameter)"),
+    503: problem_doc("the database is unavailable (database-unavailable) or no connection came free in time "
+                     "(busy); nothing was changed: retry after Retry-After",
+                     headers={"Retry-After": "seconds after which to retry"}),
 }
 #: A JSON body: malformed (400), too large (413), not JSON (415), invalid (422).
 BODY_PROBLEMS = (400, 413, 415, 422)
@@ -94,7 +97,8 @@ def problems(*codes: int) -> dict[int | str, dict[str, Any]]:
     return {code: PROBLEMS[code] for code in codes}
 
 
-PROBLEM_RESPONSES = problems(401, 403)
+#: Every route behind a key reads the database: 401, 403 and 503 (api.problems, api.db.admission).
+PROBLEM_RESPONSES = problems(401, 403, 503)
 
 
 def location_doc(model: type[BaseModel], description: str, path: str) -> dict[str, Any]:
