@@ -13,6 +13,11 @@ to those directions by :func:`solver.seastates.interpolate_heading` (0-360 circl
 mirror). These are the functions and the frequency refinement the pipeline's sea states use, so a
 table node equals the ``mean_added_resistance_per_hs2`` of a direct run of that sea state.
 
+Uncertainty (issue 15, :func:`table_spread`): beside the table of its own method(s) a table carries
+per node the smallest and largest table value of the added-resistance methods defined there
+(each method's own spectral mean, as a sea state's ``mean_added_resistance_spread``), leaving out
+:data:`solver.resistance.spread.SPREAD_EXCLUDED`, so a routing user sees where the methods disagree.
+
 Interpolation (:class:`Table`): linear in speed and in heading, monotone cubic (PCHIP, Fritsch &
 Carlson 1980, scipy's ``PchipInterpolator``) or linear in Tp; headings folded into 0-180 deg for
 the symmetric hulls of this solver (beta -> 360 - beta is the mirror image). Metocean directions
@@ -29,12 +34,13 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from .resistance.irregular import mean_added_resistance
+from .resistance.spread import SPREAD_EXCLUDED, method_spread
 from .seastates import interpolate_heading
 from .spectra import spectrum_from_dict
 from .spreading import spreading_from_dict
 
 __all__ = ["KNOT", "DEFAULT_SPEEDS_KN", "DEFAULT_HEADINGS_DEG", "DEFAULT_TP", "default_omegas",
-           "table_per_hs2", "heading_from_course", "Table", "OutsideGrid"]
+           "table_per_hs2", "table_spread", "spread_methods", "heading_from_course", "Table", "OutsideGrid"]
 
 KNOT = 1852.0 / 3600.0  # m/s per knot
 #: Defaults a routing user can take without reading theory: 0-25 kn in 1 kn, 0-180 deg in 15 deg,
@@ -99,6 +105,42 @@ def table_per_hs2(raw_per_zeta2: np.ndarray, valid: np.ndarray | None, headings_
             table[:, ih, it] = np.where(ok, mean, 0.0)
             defined[:, ih, it] = ok
     return table, defined
+
+
+def spread_methods(methods: Any) -> list[str]:
+    """The methods of ``methods`` that count in a table's spread (all but :data:`SPREAD_EXCLUDED`)."""
+    return [m for m in methods if m not in SPREAD_EXCLUDED]
+
+
+def table_spread(raw_per_zeta2: Mapping[str, np.ndarray], valid: Mapping[str, np.ndarray | None], method: str,
+                 headings_deg: np.ndarray, omega: np.ndarray, tp: np.ndarray, **sea: Any
+                 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Every method's table (:func:`table_per_hs2`) and the spread of the methods per node.
+
+    Parameters
+    ----------
+    raw_per_zeta2, valid : method -> (n_s, n_h, n_w) regular-wave R_aw / zeta_a^2 (N/m^2) and its
+        defined mask (broadcastable, or None: defined everywhere), as :func:`table_per_hs2` takes them.
+    method : the table's method, whose value the spread takes at a node where no counted method is
+        defined (as :func:`solver.resistance.spread.method_spread` does per regular wave).
+    headings_deg, omega, tp, sea : as :func:`table_per_hs2` (``spectrum``, ``gamma``, ``spreading``, ``g``).
+
+    Returns
+    -------
+    tables, defined : method -> (n_s, n_h, n_t) N/m^2 (0 where undefined) and bool mask;
+    spread : {"min", "max"} -> (n_s, n_h, n_t) N/m^2.
+    """
+    names = list(raw_per_zeta2)
+    raw = [np.asarray(raw_per_zeta2[m], dtype=float) for m in names]
+    n_s = raw[0].shape[0]
+    ok = [np.broadcast_to(True if valid.get(m) is None else np.asarray(valid[m], dtype=bool), r.shape)
+          for m, r in zip(names, raw)]
+    # the methods stacked along the speed axis: one pass of the heading and Tp loops for all
+    table, defined = table_per_hs2(np.concatenate(raw), np.concatenate(ok), headings_deg, omega, tp, **sea)
+    tables = {m: table[i * n_s:(i + 1) * n_s] for i, m in enumerate(names)}
+    masks = {m: defined[i * n_s:(i + 1) * n_s] for i, m in enumerate(names)}
+    bounds = method_spread(tables, masks, method, 1.0)
+    return tables, masks, {b: bounds[b]["raw_per_zeta2"] for b in ("min", "max")}
 
 
 def heading_from_course(course_deg: np.ndarray, wave_from_deg: np.ndarray) -> np.ndarray:

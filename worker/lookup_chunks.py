@@ -5,7 +5,10 @@ heading x Tp (:mod:`solver.lookup`). The speeds are independent (strip theory an
 added-resistance method are evaluated per speed), so the build is split into chunks of
 :data:`CHUNK_SPEEDS` speeds (:attr:`Plan.blocks`); a chunk runs the pipeline's frequency-domain
 path for its speeds (:func:`worker.pipeline.run_case_arrays`, the same calls as a direct run)
-and :func:`solver.lookup.table_per_hs2` (:func:`chunk_arrays`); the assembly (:func:`assemble_table`,
+and :func:`solver.lookup.table_per_hs2` (:func:`chunk_arrays`). Every chunk runs all the
+added-resistance methods, so that beside the table's own methods it stores the spread of the
+methods per node (issue 15: ``r_aw_per_hs2_spread.{min,max}``, :func:`solver.lookup.table_spread`);
+the default method is the recommended one (:data:`solver.resistance.RECOMMENDED`). The assembly (:func:`assemble_table`,
 under the parent's row lock in :func:`worker.fanout.assemble`) writes the result skeleton over
 the chunks' arrays and the ``lookup_tables`` row. ``seakeep solve`` runs the same chunks in one
 process (:func:`build_local`).
@@ -61,8 +64,10 @@ def plan(spec: dict[str, Any]) -> Plan:
 
     opts = LookupTableOptions.model_validate((spec.get("analysis") or {}).get("options") or {})
     env = spec.get("environment") or {}
+    from solver.resistance import RECOMMENDED
+
     tp = list(opts.tp or DEFAULT_TP)
-    method = opts.method or "combined"
+    method = opts.method or RECOMMENDED
     methods = [method] if isinstance(method, str) else list(dict.fromkeys(method))
     omegas = opts.omegas or default_omegas(np.asarray(tp), float(spec["hull"]["lpp"]),
                                            float(env.get("g", 9.80665))).tolist()
@@ -78,15 +83,24 @@ def array_names(method: str) -> tuple[str, str]:
     return f"{PREFIX}.r_aw_per_hs2.{method}", f"{PREFIX}.defined.{method}"
 
 
+#: Bounds of the methods' spread per node and the names of their arrays among the job's result arrays.
+SPREAD_BOUNDS = ("min", "max")
+
+
+def spread_name(bound: str) -> str:
+    return f"{PREFIX}.r_aw_per_hs2_spread.{bound}"
+
+
 # ------------------------------------------------------------------------------ numerics of a chunk
 def chunk_arrays(spec: dict[str, Any], p: Plan, start: int, stop: int,
                  progress: Callable[[float, str], None]) -> dict[str, Any]:
     """The table rows of speeds ``start:stop``: the regular-wave runs of the pipeline's
-    frequency-domain path, then the spectral sums of :func:`solver.lookup.table_per_hs2`.
+    frequency-domain path with every added-resistance method, then the spectral sums of
+    :func:`solver.lookup.table_per_hs2` and the methods' spread (:func:`solver.lookup.table_spread`).
 
-    Returns a document ``{"arrays": {name: ndarray (n_speeds, n_h, n_t)}}`` (the runner checks
-    it is finite)."""
-    from solver.lookup import table_per_hs2
+    Returns a document ``{"arrays": {name: ndarray (n_speeds, n_h, n_t)}}`` with the tables and
+    masks of the plan's methods and the spread's bounds (the runner checks it is finite)."""
+    from solver.lookup import table_spread
     from worker.pipeline import run_case_arrays
 
     case = {key: spec[key] for key in ("hull", "mass", "environment") if key in spec}
@@ -97,17 +111,20 @@ def chunk_arrays(spec: dict[str, Any], p: Plan, start: int, stop: int,
     options = {k: v for k, v in ((spec.get("analysis") or {}).get("options") or {}).items()
                if k not in LookupTableOptions.model_fields}
     case["analysis"] = {"kind": "frequency_domain", "options": {
-        **options, "added_resistance_methods": p.methods, "section_method": p.section_method}}
+        **options, "added_resistance_methods": None, "section_method": p.section_method}}  # all: the spread
     doc = run_case_arrays(case, lambda f, m: progress(0.9 * f, m))
     g = float((spec.get("environment") or {}).get("g", 9.80665))
+    methods = doc["added_resistance"]["methods"]
+    tables, defined, spread = table_spread(
+        {m: r["raw_per_zeta2"] for m, r in methods.items()}, {m: r["valid"] for m, r in methods.items()},
+        p.methods[0], np.asarray(p.headings_deg), np.asarray(p.omegas), np.asarray(p.tp), spectrum=p.spectrum,
+        gamma=p.gamma, spreading=p.spreading, g=g)
     arrays: dict[str, Any] = {}
     for method in p.methods:
-        res = doc["added_resistance"]["methods"][method]
-        table, defined = table_per_hs2(res["raw_per_zeta2"], res["valid"], np.asarray(p.headings_deg),
-                                       np.asarray(p.omegas), np.asarray(p.tp), spectrum=p.spectrum, gamma=p.gamma,
-                                       spreading=p.spreading, g=g)
         values, mask = array_names(method)
-        arrays[values], arrays[mask] = table, defined
+        arrays[values], arrays[mask] = tables[method], defined[method]
+    for bound in SPREAD_BOUNDS:
+        arrays[spread_name(bound)] = spread[bound]
     progress(1.0, "table rows done")
     return {"arrays": arrays, "warnings": doc.get("warnings", [])}
 
@@ -126,6 +143,8 @@ def build_local(spec: dict[str, Any], progress: Callable[[float, str], None]) ->
         values, mask = array_names(method)
         doc["r_aw_per_hs2"][method] = np.concatenate([r["arrays"][values] for r in rows])
         doc["defined"][method] = np.concatenate([r["arrays"][mask] for r in rows])
+    for bound in SPREAD_BOUNDS:
+        doc["r_aw_per_hs2_spread"][bound] = np.concatenate([r["arrays"][spread_name(bound)] for r in rows])
     doc["warnings"] = list(dict.fromkeys(w for r in rows for w in r["warnings"]))
     return doc
 
@@ -146,16 +165,28 @@ CONVENTIONS = {
     "r_aw": "mean added resistance R_aw = Hs^2 * r_aw_per_hs2 (N), positive opposing the forward speed (linear theory)",
     "interpolation": "linear in speed and heading, PCHIP (monotone cubic) in Tp",
 }
-UNITS = {"speed": "m s-1", "heading_deg": "degree", "tp": "s", "r_aw_per_hs2": "N m-2"}
+UNITS = {"speed": "m s-1", "heading_deg": "degree", "tp": "s", "r_aw_per_hs2": "N m-2",
+         "r_aw_per_hs2_spread": "N m-2"}
+SPREAD_NOTE = ("r_aw_per_hs2_spread.min / .max: per node, the smallest and largest table value of the methods "
+               "listed that are defined there (each method's own mean in the sea, as the table's); the table's "
+               "method ({method}) where none is; queries answer them as r_aw_min / r_aw_max (N) beside r_aw. "
+               "Where they are far apart the methods disagree: treat r_aw with that uncertainty")
 
 
 def table_document(p: Plan, table_id: str | None, version: int | None, spec: dict[str, Any]) -> dict[str, Any]:
     """The ``lookup_table`` section of the job's result (arrays as placeholders)."""
+    from solver.lookup import spread_methods
+    from solver.resistance import METHODS, RECOMMENDED
+
     doc: dict[str, Any] = {
         "id": table_id, "version": version, "method": p.methods[0], "methods": p.methods,
+        "recommended": RECOMMENDED,
         "speed": p.speeds, "heading_deg": p.headings_deg, "tp": p.tp,
         "r_aw_per_hs2": {m: {PLACEHOLDER: array_names(m)[0]} for m in p.methods},
         "defined": {m: {PLACEHOLDER: array_names(m)[1]} for m in p.methods},
+        "r_aw_per_hs2_spread": {b: {PLACEHOLDER: spread_name(b)} for b in SPREAD_BOUNDS},
+        "spread": {"methods": spread_methods(METHODS),
+                   "note": SPREAD_NOTE.format(method=p.methods[0])},
         "sea": {"spectrum": p.spectrum, **({"gamma": p.gamma} if p.spectrum == "jonswap" else {}),
                 "spreading": p.spreading or {"kind": "long_crested"}},
         "regular_wave_omegas": p.omegas, "units": UNITS, "conventions": CONVENTIONS,

@@ -9,7 +9,7 @@ and, for values, the first bad index (``/hs/17``); nothing is computed before al
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -117,6 +117,20 @@ class Decoded:
     defined: dict[str, Table]
     everywhere: dict[str, bool]  # the method is defined at every node: no mask to interpolate
     calm_water: dict[str, Any] | None
+    spread: dict[str, Table] = field(default_factory=dict)  # "min", "max": the methods' spread (issue 15)
+
+    @classmethod
+    def from_document(cls, doc: dict[str, Any], method: str) -> "Decoded":
+        """The ``lookup_table`` section of a result (arrays decoded) ready for queries by ``method``."""
+        grid = [np.asarray(doc[k], dtype=float) for k in ("speed", "heading_deg", "tp")]
+        defined = {m: np.asarray(a, dtype=float) for m, a in doc["defined"].items()}
+        return cls(method=method,
+                   values={m: Table(*grid, np.asarray(a)) for m, a in doc["r_aw_per_hs2"].items()},
+                   defined={m: Table(*grid, a, tp_method="linear") for m, a in defined.items()},
+                   everywhere={m: bool(a.all()) for m, a in defined.items()},
+                   calm_water=doc.get("calm_water"),
+                   # tables built before issue 15's spread have none: their answers carry no r_aw_min / r_aw_max
+                   spread={b: Table(*grid, np.asarray(a)) for b, a in (doc.get("r_aw_per_hs2_spread") or {}).items()})
 
 
 def _attainable(table: Table, calm: dict[str, Any], p: Points, power: np.ndarray, eta: float) -> np.ndarray:
@@ -146,8 +160,9 @@ def _attainable(table: Table, calm: dict[str, Any], p: Points, power: np.ndarray
 
 
 def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
-    """The query's answer: ``r_aw`` (N), and ``delta_power`` (W), ``attainable_speed`` (m/s) with
-    calm-water data, as numpy arrays (NaN where the method is not defined; :func:`encode`)."""
+    """The query's answer: ``r_aw`` (N), ``r_aw_min`` / ``r_aw_max`` (N, the methods' spread,
+    interpolated as ``r_aw``), and ``delta_power`` (W), ``attainable_speed`` (m/s) with calm-water
+    data, as numpy arrays (NaN where the method is not defined; :func:`encode`)."""
     method = p.method or decoded.method
     if method not in decoded.values:
         raise _invalid("/method", f"the table holds no method {method!r}; it holds {', '.join(decoded.values)}")
@@ -163,6 +178,8 @@ def answer(table_id: str, decoded: Decoded, p: Points) -> dict[str, Any]:
                else decoded.defined[method](p.speed, p.heading_deg, p.tp, clamp=True) >= 1.0 - 1e-9)
     out: dict[str, Any] = {"table_id": table_id, "method": method, "n": int(r_aw.size),
                            "r_aw": _json(r_aw, defined)}
+    for bound, spread in decoded.spread.items():  # within the grid: checked by the table's own call above
+        out[f"r_aw_{bound}"] = _json(p.hs ** 2 * spread(p.speed, p.heading_deg, p.tp, clamp=True), defined)
     calm = decoded.calm_water
     if calm is not None:
         eta = float(calm["eta_d"])

@@ -74,7 +74,8 @@ def _answer(request: Request, who: Principal, table_id: str, body: bytes) -> Res
     description="Equal-length arrays, one item per point: `speed` (m/s) or `speed_kn`, `hs` (m; alias VHM0, "
     "swh), `tp` (s; alias VTPK, pp1d), and `heading_deg` (beta: 180 = head seas) or `course_deg` + "
     "`wave_from_deg` (both clockwise from North, waves coming from; alias VMDR, mwd). Answers `r_aw` (N) per "
-    "point, and `delta_power` (W) and `attainable_speed` (m/s) when the table has calm-water data. Linear in "
+    "point with the spread of the methods defined there, `r_aw_min` / `r_aw_max` (N), and `delta_power` (W) and "
+    "`attainable_speed` (m/s) when the table has calm-water data. Linear in "
     "speed and heading, PCHIP in Tp. A point outside the grid is a 422 naming the first one unless "
     f"`\"extrapolate\": \"clamp\"`. At most {MAX_QUERY_POINTS} points. See docs/ROUTING.md.",
     openapi_extra={"requestBody": {"required": True, "content": {
@@ -110,7 +111,10 @@ def table_netcdf(table_id: TableId, who: LookupKey, session: SessionDep) -> Stre
                              headers={"Content-Disposition": f'attachment; filename="{row.id}.nc"'})
 
 
-CSV_COLUMNS = ("method", "speed", "speed_kn", "heading_deg", "tp", "r_aw_per_hs2", "defined")
+#: ``r_aw_per_hs2_min`` / ``_max``: the node's spread of the methods (the same on every method's row;
+#: empty for a table built before issue 15).
+CSV_COLUMNS = ("method", "speed", "speed_kn", "heading_deg", "tp", "r_aw_per_hs2", "defined", "r_aw_per_hs2_min",
+               "r_aw_per_hs2_max")
 
 
 @router.get("/{table_id}/table.csv", summary="The table as long-form CSV (one row per method and node)",
@@ -129,13 +133,16 @@ def _csv_rows(doc: dict[str, Any]) -> Iterator[bytes]:
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
     speeds, headings, tps = (np.asarray(doc[k], dtype=float) for k in ("speed", "heading_deg", "tp"))
+    spread = doc.get("r_aw_per_hs2_spread")
+    lo, hi = (None, None) if spread is None else (np.asarray(spread["min"], float), np.asarray(spread["max"], float))
     for method, values in doc["r_aw_per_hs2"].items():
         defined = np.asarray(doc["defined"][method], dtype=bool)
         for i, u in enumerate(speeds):  # one speed's rows per chunk of the stream
             for j, h in enumerate(headings):
                 for k, t in enumerate(tps):
+                    bounds = ("", "") if lo is None else (repr(float(lo[i, j, k])), repr(float(hi[i, j, k])))
                     writer.writerow((method, repr(float(u)), repr(float(u / KNOT)), repr(float(h)), repr(float(t)),
-                                     repr(float(values[i, j, k])), int(defined[i, j, k])))
+                                     repr(float(values[i, j, k])), int(defined[i, j, k]), *bounds))
             yield out.getvalue().encode()
             out.seek(0)
             out.truncate()

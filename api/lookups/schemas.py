@@ -22,9 +22,11 @@ class LookupTableOut(BaseModel):
     hull_hash: str = Field(description="sha256 of the hull and mass the table was built for")
     spec_hash: str
     solver_version: str
-    method: str = Field(description="the added-resistance method queries answer by default")
+    method: str = Field(description="the added-resistance method queries answer by default (the table's; the "
+                        "recommended one unless the job chose another)")
     created_at: datetime
-    table: dict[str, Any] = Field(description="grid (speed m/s, heading_deg, tp s), methods, sea (spectrum, "
+    table: dict[str, Any] = Field(description="grid (speed m/s, heading_deg, tp s), methods, recommended, spread "
+                                  "(the methods the spread is over: those defined at each node), sea (spectrum, "
                                   "gamma, spreading), units, conventions, calm_water")
     links: dict[str, str]
 
@@ -60,6 +62,10 @@ class QueryOut(BaseModel):
     n: int
     r_aw: list[float | None] = Field(description="mean added resistance (N) per point; null where the method "
                                      "is not defined")
+    r_aw_min: list[float | None] | None = Field(None, description="smallest mean added resistance (N) per point of "
+                                                "the methods defined there (the spread; tables built since issue 15)")
+    r_aw_max: list[float | None] | None = Field(None, description="largest mean added resistance (N) per point of "
+                                                "the methods defined there")
     delta_power: list[float | None] | None = Field(None, description="added delivered power R_aw U / eta_D (W)")
     attainable_speed: list[float | None] | None = Field(None, description="speed reached in these waves at the "
                                                         "power (m/s)")

@@ -15,7 +15,6 @@ import threading
 from collections import OrderedDict
 from typing import Any
 
-import numpy as np
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
@@ -26,12 +25,13 @@ from api.lookups.query import Decoded
 from api.pagination import page, paginate
 from api.problems import Problem
 from api.results import store
-from solver.lookup import Table
 
 #: Decoded tables kept per API process (a 26 x 13 x 18 table of two methods is ~100 kB).
 CACHE_TABLES = 64
 _cache: OrderedDict[str, tuple[str, Decoded]] = OrderedDict()  # table id -> (owner, decoded)
 _lock = threading.Lock()
+#: Members of a table's description that are its arrays (placeholders in the row), not its description.
+ARRAYS = ("r_aw_per_hs2", "defined", "r_aw_per_hs2_spread")
 
 
 def get(session: Session, who: Principal, table_id: str) -> LookupTable:
@@ -54,7 +54,7 @@ def table_out(row: LookupTable) -> dict[str, Any]:
     return {"id": row.id, "job_id": row.job_id, "version": row.version, "hull_id": row.hull_id,
             "hull_name": row.hull_name, "hull_hash": row.hull_hash, "spec_hash": row.spec_hash,
             "solver_version": row.solver_version, "method": row.method, "created_at": row.created_at,
-            "table": {k: v for k, v in row.description.items() if k not in ("r_aw_per_hs2", "defined")},
+            "table": {k: v for k, v in row.description.items() if k not in ARRAYS},
             "links": {"self": base, "query": f"{base}/query", "netcdf": f"{base}/table.nc", "csv": f"{base}/table.csv",
                       "job": f"/v1/jobs/{row.job_id}"}}
 
@@ -89,13 +89,7 @@ def decoded(session: Session, row: LookupTable) -> Decoded:
             _cache.move_to_end(row.id)
             return hit[1]
     doc = stored(session, row).document()["lookup_table"]
-    grid = [np.asarray(doc[k], dtype=float) for k in ("speed", "heading_deg", "tp")]
-    defined = {m: np.asarray(a, dtype=float) for m, a in doc["defined"].items()}
-    value = Decoded(method=row.method,
-                    values={m: Table(*grid, np.asarray(a)) for m, a in doc["r_aw_per_hs2"].items()},
-                    defined={m: Table(*grid, a, tp_method="linear") for m, a in defined.items()},
-                    everywhere={m: bool(a.all()) for m, a in defined.items()},
-                    calm_water=doc.get("calm_water"))
+    value = Decoded.from_document(doc, row.method)
     with _lock:
         _cache[row.id] = (row.owner, value)
         while len(_cache) > CACHE_TABLES:

@@ -30,7 +30,7 @@ SECTION_AXES: dict[str, tuple[tuple[str, tuple[str, ...]], ...]] = {
     "flare_study": (("original.*", ("amplitudes", "omegas")), ("*", ("flare_deg", "amplitudes", "omegas"))),
     "time_domain": (("harmonics.*", ()), ("elevation_at_*", ("x",)), ("*", ("t",))),
     "lookup_table": (("r_aw_per_hs2.*", ("speed", "heading_deg", "tp")), ("defined.*", ("speed", "heading_deg", "tp")),
-                     ("*", ())),
+                     ("r_aw_per_hs2_spread.*", ("speed", "heading_deg", "tp")), ("*", ())),
 }
 #: Names of arrays that are coordinates in the sections above (not quantities themselves).
 AXES = ("speed", "heading_deg", "omega", "flare_deg", "amplitudes", "omegas", "t", "x", "tp")

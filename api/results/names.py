@@ -41,6 +41,10 @@ QUANTITIES: tuple[tuple[str, str, str], ...] = (
     ("lookup_table.r_aw_per_hs2.*", "N m-2", "mean added resistance in irregular seas per significant wave "
      "height squared: R_aw = Hs^2 * value"),
     ("lookup_table.defined.*", "1", "1 where the method is defined at this node, 0 where not (value 0 there)"),
+    ("lookup_table.r_aw_per_hs2_spread.min", "N m-2", "smallest mean added resistance per Hs^2 at this node of "
+     "the methods defined there (the spread of the methods)"),
+    ("lookup_table.r_aw_per_hs2_spread.max", "N m-2", "largest mean added resistance per Hs^2 at this node of "
+     "the methods defined there (the spread of the methods)"),
 )
 #: Coordinates: name -> (units, long_name, CF standard_name or "")
 COORDINATES: dict[str, tuple[str, str, str]] = {

@@ -426,7 +426,7 @@ class LookupTableOptions(OptionsIn):
     spreading: SpreadingIn | None = Field(None, description="short-crested spreading (cos2s); omitted = long-crested")
     method: AddedResistanceMethod | list[AddedResistanceMethod] | None = Field(
         None, description="added-resistance method(s) tabulated, the first one answers queries; default the "
-        "recommended method (combined)")
+        "recommended method (solver.resistance.RECOMMENDED, now snnm)")
     calm_water: CalmWaterIn | None = Field(None, description="calm-water resistance table: the table then also "
                                            "answers added power and attainable speed")
     omegas: list[WaveFrequency] | None = Field(

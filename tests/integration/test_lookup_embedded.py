@@ -13,6 +13,7 @@ from sqlalchemy import select
 from api.auth.keys import create_key
 from api.db.models import LookupChunk
 from api.db.session import session_scope
+from solver.resistance import RECOMMENDED
 from test_lookup_faults import lookup_case
 from test_worker_embedded import client, finished, home, settings, submit, workers  # noqa: F401 - fixtures
 from worker_support import wait_until
@@ -34,8 +35,8 @@ def test_a_lookup_table_job_completes_on_the_embedded_worker_and_answers_queries
         reader = create_key(session, "alice", ["lookups:read"], name="embedded router")
     assert len(rows) == 3 and {c.status for c in rows} == {"done"} and len({c.worker for c in rows}) == 1
     table = client.get(f"/v1/jobs/{job_id}/result").json()["lookup_table"]
-    one = run_case(case)["lookup_table"]["r_aw_per_hs2"]["combined"]
-    np.testing.assert_allclose(np.asarray(table["r_aw_per_hs2"]["combined"]), np.asarray(one), rtol=1e-12, atol=0.0)
+    one = run_case(case)["lookup_table"]["r_aw_per_hs2"][RECOMMENDED]
+    np.testing.assert_allclose(np.asarray(table["r_aw_per_hs2"][RECOMMENDED]), np.asarray(one), rtol=1e-12, atol=0.0)
     answer = client.post(f"/v1/lookup-tables/{table['id']}/query", headers={"Authorization": f"Bearer {reader}"},
                          json={"speed": [1.0], "hs": [2.0], "tp": [7.0], "heading_deg": [180.0]})
     assert answer.status_code == 200, answer.text

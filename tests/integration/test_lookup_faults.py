@@ -27,6 +27,7 @@ from sqlalchemy import func, select
 
 from api.db.models import LookupChunk, LookupTable
 from api.db.session import session_scope
+from solver.resistance import RECOMMENDED
 from test_faults import Stack, make_stack, pg  # noqa: F401 - the fault tests' stack and its fixtures
 from worker_support import box_case, wait_until
 
@@ -84,10 +85,10 @@ def check_completed_once(stack: Stack, job_id: str, killed: LookupChunk) -> None
     assert stack.results([job_id]) == {job_id: 1}
     with session_scope(stack.settings) as session:
         assert session.scalar(select(func.count()).select_from(LookupTable).where(LookupTable.job_id == job_id)) == 1
-    table = stack.http.get(f"/v1/jobs/{job_id}/result").json()["lookup_table"]["r_aw_per_hs2"]["combined"]
+    table = stack.http.get(f"/v1/jobs/{job_id}/result").json()["lookup_table"]["r_aw_per_hs2"][RECOMMENDED]
     case = lookup_case()
     case["analysis"]["options"].pop("test_checkpoint_delay_s")
-    one = run_case(case)["lookup_table"]["r_aw_per_hs2"]["combined"]
+    one = run_case(case)["lookup_table"]["r_aw_per_hs2"][RECOMMENDED]
     np.testing.assert_allclose(np.asarray(table), np.asarray(one), rtol=1e-12, atol=0.0)
 
 
