@@ -20,6 +20,7 @@ from sqlalchemy import func, select
 
 from api.db.models import LookupChunk, LookupTable
 from api.db.session import session_scope
+from solver.resistance import RECOMMENDED
 from worker_support import Workers, wait_until
 from worker.pipeline import run_case_arrays
 
@@ -113,6 +114,30 @@ def _direct(speed: float, heading: float, hs: float, tp: float) -> float:
     return float(run_case_arrays(case)["sea_states"][0]["mean_added_resistance"]["combined"][0])
 
 
+def _direct_spread(speed: float, heading: float, hs: float, tp: float) -> tuple[float, float]:
+    """(min, max) of the mean added resistance (N) over the methods of a direct run with every
+    method and one sea state (its ``mean_added_resistance_spread``)."""
+    from worker.lookup_chunks import plan
+
+    case = {"hull": CASE["hull"], "mass": CASE["mass"],
+            "conditions": {"speeds": [speed], "headings_deg": [heading], "omegas": plan(CASE).omegas},
+            "analysis": {"kind": "frequency_domain", "options": {}},
+            "sea_states": [{"name": "s", "spectrum": "jonswap", "hs": hs, "tp": tp, "gamma": 3.3,
+                            "heading_deg": heading}]}
+    spread = run_case_arrays(case)["sea_states"][0]["mean_added_resistance_spread"]
+    return float(spread["min"][0]), float(spread["max"][0])
+
+
+def test_the_query_answers_the_methods_spread_equal_to_a_direct_run_at_nodes(built, client):
+    body = _query(client, built["table_id"], speed_kn=[12.0, 16.0], heading_deg=[150.0, 30.0], hs=[2.5, 3.0],
+                  tp=[9.0, 7.0]).json()
+    for i, point in enumerate(((12 * KNOT, 150.0, 2.5, 9.0), (16 * KNOT, 30.0, 3.0, 7.0))):
+        low, high = _direct_spread(*point)  # the same per-method integrals: round-off only
+        assert body["r_aw_min"][i] == pytest.approx(low, rel=1e-9) and body["r_aw_max"][i] == pytest.approx(high, rel=1e-9)
+        assert body["r_aw_min"][i] <= body["r_aw"][i] <= body["r_aw_max"][i]
+    assert body["r_aw_max"][0] - body["r_aw_min"][0] > 0.1 * body["r_aw"][0]  # the methods disagree in bow seas
+
+
 def test_interpolated_values_equal_a_direct_run_at_nodes_and_stay_within_2_percent_mid_cell(built, client):
     # at a node: the same integral of the same regular-wave values (round-off only)
     node = _query(client, built["table_id"], speed_kn=[12.0], heading_deg=[150.0], hs=[2.5], tp=[9.0]).json()
@@ -191,7 +216,9 @@ def test_the_job_result_names_the_table_and_the_list_and_get_describe_it(built, 
     listed = client.get("/v1/lookup-tables").json()["items"]
     assert built["table_id"] in [t["id"] for t in listed]
     one = client.get(f"/v1/lookup-tables/{built['table_id']}").json()
-    assert one["method"] == "combined" and one["version"] >= 1 and one["job_id"] == built["job_id"]
+    assert one["method"] == "combined" and one["version"] >= 1 and one["job_id"] == built["job_id"]  # the case's
+    assert one["table"]["recommended"] == RECOMMENDED and "combined" in one["table"]["spread"]["methods"]
+    assert "faltinsen_short_wave" not in one["table"]["spread"]["methods"] and "r_aw_per_hs2_spread" not in one["table"]
     assert one["table"]["speed"] == pytest.approx([v * KNOT for v in (10, 12, 14, 16)])
     assert one["table"]["units"]["r_aw_per_hs2"] == "N m-2" and "head seas" in one["table"]["conventions"]["heading_deg"]
 
@@ -207,8 +234,15 @@ def test_netcdf_and_csv_downloads_and_the_offline_adapter_agree_with_the_batch_e
         assert ds["tp"].attrs["standard_name"] == "sea_surface_wave_period_at_variance_spectral_density_maximum"
         assert ds.attrs["Conventions"] == "CF-1.8"
         np.testing.assert_array_equal(var.values, built["result"]["lookup_table"]["r_aw_per_hs2"]["combined"])
+        for bound in ("min", "max"):
+            spread = ds[f"r_aw_per_hs2_spread_{bound}"]
+            assert spread.dims == ("speed", "heading_deg", "tp") and spread.attrs["units"] == "N m-2"
+            np.testing.assert_array_equal(spread.values,
+                                          built["result"]["lookup_table"]["r_aw_per_hs2_spread"][bound])
     rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/lookup-tables/{built['table_id']}/table.csv").text)))
     assert len(rows) == 4 * 13 * 7 and rows[0]["method"] == "combined"
+    assert float(rows[0]["r_aw_per_hs2_min"]) == built["result"]["lookup_table"]["r_aw_per_hs2_spread"]["min"][0][0][0]
+    assert all(float(r["r_aw_per_hs2_min"]) <= float(r["r_aw_per_hs2"]) <= float(r["r_aw_per_hs2_max"]) for r in rows)
 
     sys.path.insert(0, str(ROOT / "examples/routing"))
     try:
