@@ -276,9 +276,9 @@ _GRID_SPEC: dict = {}
 
 
 def _fang2013_fanout(workers: int) -> None:
-    """The paper's full grid (63 runs) as the flare_study job's chunks (worker.flare_chunks: 3 runs
-    each) on one process, then spread over ``workers`` processes (the chunk numerics of the
-    Celery workers; broker and database round trips excluded, ~0.1 s per chunk)."""
+    """The paper's full grid (63 runs) as the flare_study job's chunks (worker.flare_chunks:
+    RUNS_PER_CHUNK = 9 runs each) on one process, then spread over ``workers`` processes (the chunk
+    numerics of the Celery workers; broker and database round trips excluded, ~0.1 s per chunk)."""
     import json
     import multiprocessing
 

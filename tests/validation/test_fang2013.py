@@ -20,11 +20,13 @@ C_M = C_B / C_P, LCB at the paper's LCG; kyy = 0.25 L (our choice, the paper giv
   offset between its two formulations, not a nonlinear effect (ours: amplitude-independent
   to 1 %, asserted below);
 - the time-domain F_A(t) by the paper's eq. 15 (``added_resistance="salvesen"``) reduces to the
-  frequency-domain ``salvesen`` at small amplitude within 3 % (measured +0.02..+0.07 %);
+  frequency-domain ``salvesen`` at small amplitude within 3 % (measured -0.15 / -0.03 / +0.06 %
+  at 0.384 / 0.478 / 0.638 rad/s, with Salvesen's interaction force of issue 15);
 - emergence and deck immersion at the paper's largest wave (a = 1.4 m) at resonance: the bow
-  does not emerge (smallest draft 2.2 m at the FP) nor take the deck edge under (margin 6.9 m);
+  does not emerge (smallest draft 2.17 m at the FP) nor take the deck edge under (margin 6.95 m);
 - the flare study at 0.478 rad/s, a = 1.4 m, for every F_A definition x motion mode: whether the
-  quasi-mean rises monotonically with the flare angle as the paper's Table 5 does.
+  quasi-mean rises monotonically with the flare angle as the paper's Table 5 does (Salvesen's
+  form, coupled: -0.21..+0.25 %, no trend; with the motions held linear +3.46 % at +15 deg).
 """
 from __future__ import annotations
 
@@ -168,7 +170,8 @@ def test_our_time_domain_motions_are_amplitude_independent_and_equal_the_frequen
 
 
 def test_time_domain_salvesen_reduces_to_the_frequency_domain_salvesen_at_small_amplitude(fang, frequency_domain):
-    # acceptance 3 % (as the other definitions' checks); measured +0.02..+0.07 %, regression bound 0.5 %
+    # acceptance 3 % (as the other definitions' checks); measured -0.15 / -0.03 / +0.06 % at the three
+    # frequencies (Salvesen's interaction force, issue 15; before +0.02..+0.07 %), regression bound 0.5 %
     fd = frequency_domain[0]
     expected = added_resistance(fd, fang["hull"], rho=RHO, g=G, methods=["salvesen"]).methods["salvesen"][0, 0]
     a = fang["hull"].lpp / 2000.0
@@ -180,7 +183,7 @@ def test_time_domain_salvesen_reduces_to_the_frequency_domain_salvesen_at_small_
         assert got == pytest.approx(ref, rel=0.03)
         assert got == pytest.approx(ref, rel=0.005)
         # near the linear steady state F_A(t) is nearly constant: the instantaneous sections vary
-        # at first order in a (measured ripple 0.1 / 0.4 / 1.6 % of the mean at the three frequencies)
+        # at first order in a (measured ripple 0.14 / 0.16 / 0.81 % of the mean at the three frequencies)
         fa = r.added_resistance[-r.diagnostics["steps_per_period"] * 10:]
         assert np.ptp(fa) < 0.05 * abs(r.quasi_mean_added_resistance)
 
@@ -235,7 +238,8 @@ def test_the_papers_flare_trend_appears_exactly_where_recorded(flare_1p4):
     # the paper's Table 5 at a = 1.4 m rises monotonically from -2.32 % (-5 deg) to +14.97 % (+15 deg).
     # Recorded per definition and motion mode (FLARE_15): the trend appears with the pressure F_A in
     # the coupled model and with every definition when the motions are held linear; not with the
-    # radiated energy (falls with flare) nor Salvesen's form (within +-0.06 %) in the coupled model.
+    # radiated energy (falls with flare) nor Salvesen's form in the coupled model (-0.21..+0.25 %, falling
+    # from -5 to +10 deg, since issue 15's interaction force; before within +-0.06 %).
     # Either way a model change that turns the finding fails here, as a strict xfail would.
     key, flare, inc = flare_1p4
     rises = bool(np.all(np.diff(inc[np.argsort(flare)]) > 0))
