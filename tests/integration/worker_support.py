@@ -55,6 +55,9 @@ def wait_until(predicate: Callable[[], Any], timeout: float, what: str,
         time.sleep(interval)
 
 
+from seakeep.cli import BLAS_THREAD_VARIABLES  # noqa: E402
+
+
 class WorkerProcess:
     """One ``seakeep worker`` subprocess (its own process group), logging to a file."""
 
@@ -69,7 +72,10 @@ class WorkerProcess:
         inherited = {k: v for k, v in os.environ.items() if not k.startswith("SEAKEEP_")}
         # no plot pre-rendering after each success unless a test asks (1-2 s of matplotlib per job;
         # the pre-render has unit tests, the browser tests run it through seakeep serve)
-        full_env = {**inherited, "SEAKEEP_PLOT_PRERENDER_S": "0", **env, "PYTHONUNBUFFERED": "1"}
+        # one BLAS thread per worker process, as `seakeep worker` sets (seakeep.cli.SINGLE_BLAS_THREAD):
+        # this script calls worker_main directly
+        blas = {name: inherited.get(name, "1") for name in BLAS_THREAD_VARIABLES}
+        full_env = {**inherited, **blas, "SEAKEEP_PLOT_PRERENDER_S": "0", **env, "PYTHONUNBUFFERED": "1"}
         self.proc = subprocess.Popen(
             [sys.executable, str(self.script), "worker", "--pool", pool,
              "--concurrency", str(concurrency), "--loglevel", "info"],
