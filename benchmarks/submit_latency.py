@@ -134,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="vary the draft too, so that every geometry is checked (the cold path)")
     parser.add_argument("--profile", action="store_true", help="cProfile the POSTs, print the top functions")
     parser.add_argument("--sort", default="cumulative", help="profile order: cumulative or tottime")
+    parser.add_argument("--dump", help="with --profile: also write the pstats file here")
     parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
     parser.add_argument("--redis", default="redis://127.0.0.1:6379/14")
     args = parser.parse_args(argv)
@@ -189,6 +190,8 @@ def main(argv: list[str] | None = None) -> int:
         if profiler:
             stats = pstats.Stats(profiler).strip_dirs().sort_stats(args.sort)
             stats.print_stats(45)
+            if args.dump:
+                stats.dump_stats(args.dump)
     finally:
         dispose_engines()
         conn, _ = admin_connection(args.pg)

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from sqlalchemy import select, text, update
+from sqlalchemy import insert, select, text, update
 from sqlalchemy.orm import Session
 from sqlalchemy.orm.attributes import set_committed_value
 
@@ -138,11 +138,15 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
                 idempotency.record(session, slot, earlier.id, 200, body)
             session.commit()  # ends the transaction: releases the advisory lock
             return 200, body, None
-    job = Job(id=new_id(), owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
-              progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
-              cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id, created_at=utcnow(),
-              idempotency_key=key)
-    session.add(job)
+    values = dict(id=new_id(), owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
+                  progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
+                  cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id, created_at=utcnow(),
+                  idempotency_key=key)
+    # a Core INSERT of the values known here, not the ORM's unit of work (its flush cost ~1 ms of
+    # API CPU a POST, docs/BENCHMARKS.md); the Job object, never added to the session, carries
+    # them to the answer
+    session.execute(_INSERT_JOB, values)
+    job = Job(**values)
     body: dict[str, Any] = {}  # the answer is made once the job is sent (_send)
     if slot is not None:
         body = answer_body(job)
@@ -150,6 +154,8 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
     session.commit()  # job and key together, before any worker can hear of the job (and the lock is released)
     return 202, body, job
 
+
+_INSERT_JOB = insert(Job.__table__)
 
 #: Job columns that change after the insert (by this request, a worker or the sweeper)
 LIVE_COLUMNS = (Job.status, Job.progress, Job.progress_message, Job.attempts, Job.worker, Job.heartbeat_at,
@@ -167,10 +173,9 @@ def _send(session: Session, job: Job, settings: Settings, key: str | None, body:
     # no SELECT of the row (and of its spec) for the answer
     row = session.execute(change.returning(*LIVE_COLUMNS)).one_or_none()
     if row is None:  # the row had moved on (enqueued by the sweeper, claimed): read it
-        session.refresh(job)
-    else:
-        for column, value in zip(LIVE_COLUMNS, row):
-            set_committed_value(job, column.key, value)
+        row = session.execute(select(*LIVE_COLUMNS).where(Job.id == job.id)).one()
+    for column, value in zip(LIVE_COLUMNS, row):
+        set_committed_value(job, column.key, value)
     body = answer_body(job)
     if key is not None:  # replays then show what this answer shows (a crash before this replays the first body)
         idempotency.refresh_answer(session, job.owner, key, job.id, body)
