@@ -1,6 +1,8 @@
 """The FastAPI application factory: ``create_app(settings) -> FastAPI`` (uvicorn ``--factory``)."""
 from __future__ import annotations
 
+import gc
+
 from fastapi import FastAPI
 from sqlalchemy.orm import sessionmaker
 
@@ -44,4 +46,20 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
                        larger=((LOOKUP_QUERY_PATH, settings.max_lookup_query_bytes, "SEAKEEP_MAX_LOOKUP_QUERY_BYTES"),))
     app.add_middleware(MetricsMiddleware, histogram=app.state.metrics.request_latency)
+    return app
+
+
+def create_served_app() -> FastAPI:
+    """:func:`create_app` for a server process (``seakeep serve``'s uvicorn factory), its heap frozen.
+
+    ``gc.freeze()`` moves the ~230 000 objects alive after start-up (modules, FastAPI's routes,
+    pydantic's and SQLAlchemy's compiled machinery) to a permanent generation that the collector
+    no longer traverses: a full collection, which a busy API process runs every few hundred
+    requests, then scans only what requests made. Measured in process (docs/BENCHMARKS.md): one
+    full collection of ~200 ms within 400 requests before, ~9 ms each after. CPython docs, ``gc.freeze``:
+    collect first, so that garbage is not frozen with the live objects.
+    """
+    app = create_app()
+    gc.collect()
+    gc.freeze()
     return app

@@ -14,7 +14,7 @@ Before uvicorn starts:
    (and no ``--no-worker``), ONE child process ``python -m seakeep.cli worker --pool solo
    --concurrency 1`` is started; it is terminated when serve exits.
 
-Then uvicorn runs the factory ``api.app:create_app`` (uvloop and httptools, which
+Then uvicorn runs the factory ``api.app:create_served_app`` (``create_app``, then ``gc.freeze()``; uvloop and httptools, which
 ``uvicorn[standard]`` brings, are picked by uvicorn's ``auto``), in ``--workers`` processes
 (``SEAKEEP_API_WORKERS``, default 1). One API process is one Python interpreter: the CPU work
 of requests (JSON, validation, SQLAlchemy) runs one at a time under its GIL, so a production host
@@ -191,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         import uvicorn
 
-        uvicorn.run("api.app:create_app", factory=True, host=args.host, port=args.port,
+        uvicorn.run("api.app:create_served_app", factory=True, host=args.host, port=args.port,
                     log_level=settings.log_level, workers=workers, access_log=access_log)
     finally:
         if worker is not None:
