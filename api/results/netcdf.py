@@ -1,5 +1,5 @@
-"""Results and lookup tables as CF-1.8 netCDF-4 files: an xarray Dataset, CF-encoded by xarray and
-written with h5py in the netCDF-4 layout (:func:`write_netcdf`).
+"""Results and lookup tables as CF-1.8 netCDF-4 files: an xarray Dataset written by xarray with the
+netCDF4 engine (netCDF4-python, the netCDF-C library; :func:`write_netcdf`).
 
 The one netCDF writer of the service: ``GET /v1/jobs/{id}/result.nc`` (and its alias
 ``?format=netcdf``) and ``GET /v1/lookup-tables/{id}/table.nc`` (issue 11) are both
@@ -14,8 +14,8 @@ array of the document, named by its dotted path with ``.`` and other characters 
 ``<variable>_index`` dimension. Scalars and texts (hydrostatics, warnings, provenance) are in the
 global attribute ``seakeep_metadata`` as JSON. Variables larger than 4 kB are zlib-compressed (level 1).
 
-``xarray.open_dataset(path)`` reads the file (with h5netcdf or netCDF4 installed), as do
-``ncdump`` and the netCDF-C library (netCDF-4 is HDF5 underneath). :func:`iter_netcdf` writes
+``xarray.open_dataset(path)`` reads the file (with netCDF4 or h5netcdf installed), as do
+``ncdump``, ``netCDF4.Dataset`` and HDF5 readers (netCDF-4 is HDF5 underneath). :func:`iter_netcdf` writes
 into a temporary file and yields it in chunks: a large result never sits in memory twice.
 """
 from __future__ import annotations
@@ -34,6 +34,7 @@ from api.results.names import COORDINATES, describe
 from api.results.store import _without_arrays
 
 CHUNK_BYTES = 1024 * 1024
+ENGINE = "netcdf4"
 ENCODING = {"zlib": True, "complevel": 1}
 #: Arrays up to this size are stored contiguous, not compressed: a zlib chunk of a few numbers
 #: (the per-speed statistics) is larger than the numbers and slower to write.
@@ -76,7 +77,10 @@ def dataset(document: dict[str, Any], title: str = "seakeep result", strip_secti
         else:
             values = data
         variables[name] = xr.Variable(dims, values, attrs=var_attrs)
-    return xr.Dataset(variables, coords={k: v for k, v in coords.items()}, attrs=attrs)
+    # Coordinate variables first: netCDF-C writes a dimension scale for each dimension when its first
+    # variable comes, and a coordinate variable written after the arrays on its dimension makes it
+    # re-attach the scale to every one of them (the container example: 3.3 s -> 0.98 s CPU).
+    return xr.Dataset({**coords, **variables}, attrs=attrs)
 
 
 def _dimensions(coords: dict[str, Any], name: str, leaf: Any, shape: tuple[int, ...]) -> tuple[str, ...]:
@@ -117,67 +121,18 @@ def _arrays_as_numpy(value: Any) -> Any:
 
 def write_netcdf(document: dict[str, Any], path: str, title: str = "seakeep result",
                  strip_section: bool = False) -> None:
-    """Write ``document`` as a netCDF-4 file at ``path``.
+    """Write ``document`` as a netCDF-4 file at ``path``: ``xarray.Dataset.to_netcdf`` with the
+    netCDF4 engine (netCDF4-python on the netCDF-C library).
 
-    The dataset is CF-encoded by xarray (``xarray.conventions.cf_encoder``: booleans as int8,
-    ...) and written with h5py in the netCDF-4 layout (HDF5 dimension scales with
-    ``_Netcdf4Dimid``, ``_Netcdf4Coordinates``, ``_FillValue``), the layout xarray's h5netcdf
-    engine writes. h5py directly because h5netcdf costs ~6 ms of Python per variable and a
-    result has hundreds (the container example: 970 variables, 12 s through ``to_netcdf`` ->
-    ~1 s; benchmarks/plots.py --serve). Read back by xarray (h5netcdf or netCDF4) the file is
+    netCDF-C, not h5netcdf: the container example's result has ~980 variables, and h5netcdf
+    spends ~7 ms of Python per variable on them (h5py lookups and dimension-scale attachment: 7.0 s
+    CPU for the file) where netCDF-C spends ~1 ms (0.98 s; benchmarks/netcdf.py). Arrays above
+    :data:`COMPRESS_ABOVE_BYTES` are zlib-compressed (:data:`ENCODING`), floats carry
+    ``_FillValue = NaN`` (xarray's default). Read back by xarray (either engine) the file is
     ``identical`` to :func:`dataset` (tests/unit/test_netcdf_writer.py)."""
-    import h5py
-    import xarray as xr
-
     ds = dataset(document, title, strip_section)
-    variables, attrs = xr.conventions.cf_encoder(dict(ds.variables), dict(ds.attrs))
-    dims = list(ds.sizes)
-    with h5py.File(path, "w", track_order=True) as fh:
-        fh.attrs["_NCProperties"] = np.bytes_(f"version=2,h5py={h5py.__version__},"
-                                              f"hdf5={h5py.version.hdf5_version}")
-        for key, value in attrs.items():
-            fh.attrs[key] = value
-        scales = {dim: _scale(fh, dim, dimid, variables.get(dim), ds.sizes[dim]) for dimid, dim in enumerate(dims)}
-        for name, var in variables.items():
-            data = np.asarray(var.values)
-            if name in scales:  # a coordinate variable: written as its dimension's scale
-                _attributes(scales[name], var, [dims.index(name)])
-                continue
-            compress = ({"compression": "gzip", "compression_opts": ENCODING["complevel"], "chunks": True}
-                        if data.nbytes > COMPRESS_ABOVE_BYTES else {})
-            out = fh.create_dataset(name, data=data, fillvalue=_fill(data.dtype), **compress)
-            for axis, dim in enumerate(var.dims):
-                out.dims[axis].attach_scale(scales[dim])
-            _attributes(out, var, [dims.index(d) for d in var.dims])
-
-
-_NOT_A_VARIABLE = "This is a netCDF dimension but not a netCDF variable."
-
-
-def _scale(fh: Any, dim: str, dimid: int, coordinate: Any, size: int) -> Any:
-    """The HDF5 dimension scale of ``dim``: its coordinate variable's values, or (a dimension
-    without one) ``size`` placeholders named as netCDF-C names them."""
-    if coordinate is not None:
-        data = np.asarray(coordinate.values)
-        out = fh.create_dataset(dim, data=data, fillvalue=_fill(data.dtype))
-        out.make_scale(dim)
-    else:
-        out = fh.create_dataset(dim, shape=(size,), dtype=">f4")
-        out.make_scale(f"{_NOT_A_VARIABLE}{size:10d}")
-    out.attrs["_Netcdf4Dimid"] = np.int32(dimid)
-    return out
-
-
-def _fill(dtype: np.dtype) -> Any:
-    return np.nan if dtype.kind == "f" else None
-
-
-def _attributes(out: Any, var: Any, coordinate_ids: list[int]) -> None:
-    out.attrs["_Netcdf4Coordinates"] = np.array(coordinate_ids, dtype=np.int32)
-    if var.dtype.kind == "f":  # as xarray writes floats: NaN is the missing value
-        out.attrs["_FillValue"] = np.array([np.nan], dtype=var.dtype)
-    for key, value in var.attrs.items():
-        out.attrs[key] = value
+    encoding = {name: dict(ENCODING) if ds[name].nbytes > COMPRESS_ABOVE_BYTES else {} for name in ds.data_vars}
+    ds.to_netcdf(path, engine=ENGINE, format="NETCDF4", encoding=encoding)
 
 
 def iter_netcdf(document: dict[str, Any], title: str = "seakeep result",

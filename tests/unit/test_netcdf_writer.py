@@ -1,10 +1,10 @@
-"""The netCDF writer (api.results.netcdf.write_netcdf, h5py in the netCDF-4 layout) against the
-xarray Dataset it writes: read back by xarray's h5netcdf engine the file is identical to
-``dataset(document)`` (values, dtypes, dimensions, coordinates, attributes), and it carries the
-netCDF-4 dimension-scale attributes the netCDF-C library reads."""
+"""The netCDF writer (api.results.netcdf.write_netcdf: xarray's netCDF4 engine, netCDF-C) against
+the xarray Dataset it writes: read back by xarray with the other engine (h5netcdf, on h5py) the
+file is identical to ``dataset(document)`` (values, dtypes, dimensions, coordinates, attributes),
+and netCDF-C (``netCDF4.Dataset``) sees the documented dimensions, fill values and compression."""
 from __future__ import annotations
 
-import h5py
+import netCDF4
 import numpy as np
 import pytest
 import xarray as xr
@@ -33,17 +33,16 @@ def test_the_file_reads_back_identical_to_the_dataset(document, tmp_path):
         assert got.identical(expected)
 
 
-def test_the_netcdf4_layout_of_dimensions_and_variables(document, tmp_path):
+def test_netcdf_c_reads_the_documented_dimensions_fill_values_and_compression(document, tmp_path):
     path = tmp_path / "r.nc"
     write_netcdf(document, str(path))
-    with h5py.File(path, "r") as fh:
-        dimids = {name: int(fh[name].attrs["_Netcdf4Dimid"]) for name in fh if "_Netcdf4Dimid" in fh[name].attrs}
-        assert sorted(dimids.values()) == list(range(len(dimids)))  # one id per dimension, 0..n-1
-        heave = fh["raos_heave_amplitude"]
-        assert [dim[0].name.split("/")[-1] for dim in heave.dims] == ["speed", "heading_deg", "omega"]
-        assert list(heave.attrs["_Netcdf4Coordinates"]) == [dimids["speed"], dimids["heading_deg"], dimids["omega"]]
-        assert heave.compression is None and np.isnan(heave.fillvalue)  # 192 bytes: stored as they are
-        assert fh["speed"].attrs["CLASS"] == b"DIMENSION_SCALE"
+    with netCDF4.Dataset(path) as nc:
+        assert nc.data_model == "NETCDF4" and nc.Conventions == "CF-1.8"
+        heave = nc["raos_heave_amplitude"]
+        assert heave.dimensions == ("speed", "heading_deg", "omega")
+        assert np.isnan(heave._FillValue) and heave.units == "m m-1"
+        assert heave.size * 8 <= 4096 and not heave.filters()["zlib"]  # a few hundred bytes: stored as they are
+        assert nc["speed"].dimensions == ("speed",)
 
 
 def test_a_section_file_with_flags_and_an_unnamed_axis(tmp_path):
@@ -56,5 +55,7 @@ def test_a_section_file_with_flags_and_an_unnamed_axis(tmp_path):
         assert got.attrs["title"] == "t"
         assert got["defined"].dtype == np.int8 and list(got["defined"].values) == [1, 0]  # flag bytes
         assert np.isnan(got["r_aw"].values[1, 1])
-    with h5py.File(path, "r") as fh:  # 8 kB: compressed; 32 bytes: not
-        assert fh["big"].compression == "gzip" and fh["r_aw"].compression is None
+    with netCDF4.Dataset(path) as nc:  # 8 kB: compressed (zlib level 1); 32 bytes: not
+        assert nc["big"].filters()["zlib"] and nc["big"].filters()["complevel"] == 1
+        assert not nc["r_aw"].filters()["zlib"]
+        assert nc["defined"].flag_meanings == "false true" and nc["defined"].dtype == np.int8
