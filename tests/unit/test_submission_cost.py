@@ -140,3 +140,27 @@ def test_serve_runs_several_api_processes_on_postgresql_only(tmp_path, monkeypat
     assert api_workers(1, sqlite) == 1
     with pytest.raises(ValueError, match="at least 1"):
         api_workers(0, pg)
+
+
+def test_a_job_claimed_before_the_enqueue_update_is_answered_as_it_is(app_on_sqlite, monkeypatch):
+    """The job row is written by a Core INSERT (no ORM identity): when a worker claims the job
+    between the commit and the enqueue's conditional UPDATE (which then matches no row), the
+    answer reads the live columns from the row instead of showing the stale queued state."""
+    from sqlalchemy import update
+
+    from api.db.models import utcnow
+
+    client, auth, settings = app_on_sqlite
+
+    def claimed_at_once(job_id: str, _settings: Settings) -> None:
+        with session_scope(settings) as other:  # another process: the sweeper sent it, a worker took it
+            other.execute(update(Job).where(Job.id == job_id).values(
+                status="running", worker="w-1", enqueued_at=utcnow(), started_at=utcnow(), attempts=1))
+
+    monkeypatch.setattr(service, "enqueue", claimed_at_once)
+    answer = client.post("/v1/jobs", json=case(1.4), headers=auth)
+    assert answer.status_code == 202
+    body = answer.json()
+    assert (body["status"], body["worker"], body["attempts"]) == ("running", "w-1", 1)
+    assert body["timings"]["enqueued_at"] is not None and body["timings"]["started_at"] is not None
+    assert client.get(f"/v1/jobs/{body['id']}", headers=auth).json()["status"] == "running"
