@@ -81,6 +81,10 @@ class Settings(BaseSettings):
         "periods; a worker whose beats are late (a long GIL-holding step, a slow database) by more than "
         "this loses the job to another worker and stops at its next checkpoint (its result is refused)")
     max_attempts: int = Field(3, ge=1, description="deliveries of a job before it is failed")
+    worker_nice: int = Field(
+        10, ge=0, le=19, description="scheduling niceness a worker process adds to itself at start (POSIX "
+        "nice): on a host shared with the API, solves yield the CPU to requests (20 clients on 2 cores with 2 "
+        "busy workers: POST p99 715 ms at 0); the workers lose nothing when the API is idle. 0 = off")
     visibility_timeout_s: float = Field(7200.0, gt=0, description="broker visibility timeout, s (> hard limit)")
     requeue_queued_after_s: float | None = Field(
         None, gt=0, description="age of a still-queued job's last send after which the sweeper sends it "

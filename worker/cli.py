@@ -58,6 +58,8 @@ def worker_main(argv: list[str] | None = None) -> int:
 
     if settings.is_embedded_broker or settings.is_embedded_database:
         settings.ensure_home()
+    if settings.worker_nice:  # before the pool forks: its children inherit it
+        os.nice(settings.worker_nice)
     if not schema_ready("seakeep worker", settings.database_url, doing="running jobs"):
         return EXIT_FAILED
     app = get_celery_app()
