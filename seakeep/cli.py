@@ -14,7 +14,7 @@ import sys
 #: (the arguments after the sub-command) and returns a process exit code.
 COMMANDS: dict[str, tuple[str, str]] = {
     "serve": ("api.server:main", "run the HTTP API (embedded default: SQLite + in-process worker)"),
-    "worker": ("worker.cli:worker_main", "run a Celery worker that executes queued jobs"),
+    "worker": ("worker.cli:worker_process_main", "run a Celery worker that executes queued jobs"),
     "sweep": ("worker.cli:sweep_main", "re-enqueue lost or stale jobs (also runs inside workers)"),
     "solve": ("worker.cli:solve_main", "run one case file locally: seakeep solve CASE.json -o RESULT.json"),
     "migrate": ("api.db.migrate:main", "apply (or revert) the database migrations"),

@@ -34,6 +34,18 @@ def worker_argv(args: argparse.Namespace) -> list[str]:
     return argv
 
 
+def worker_process_main(argv: list[str] | None = None) -> int:
+    """``seakeep worker``: lower this process's priority (``Settings.worker_nice``, before the pool
+    forks: its children inherit it), then :func:`worker_main`. Only the command does this, so a
+    test that runs :func:`worker_main` in its own process is not re-niced."""
+    from api.settings import get_settings
+
+    nice = get_settings().worker_nice
+    if nice:
+        os.nice(nice)
+    return worker_main(argv)
+
+
 def worker_main(argv: list[str] | None = None) -> int:
     """Run a Celery worker in this process until it is stopped (SIGTERM / Ctrl-C)."""
     from api.settings import get_settings
@@ -58,8 +70,6 @@ def worker_main(argv: list[str] | None = None) -> int:
 
     if settings.is_embedded_broker or settings.is_embedded_database:
         settings.ensure_home()
-    if settings.worker_nice:  # before the pool forks: its children inherit it
-        os.nice(settings.worker_nice)
     if not schema_ready("seakeep worker", settings.database_url, doing="running jobs"):
         return EXIT_FAILED
     app = get_celery_app()

@@ -1,5 +1,5 @@
-"""A worker process lowers its own scheduling priority (Settings.worker_nice) before Celery starts
-its pool, so that solves on a host shared with the API yield the CPU to requests."""
+"""A ``seakeep worker`` process lowers its own scheduling priority (Settings.worker_nice) before
+Celery starts its pool, so that solves on a host shared with the API yield the CPU to requests."""
 from __future__ import annotations
 
 import os
@@ -8,17 +8,16 @@ import sys
 
 PROBE = """
 import os, sys
-from worker import cli
+from seakeep import cli
 started = []
 class App:
     def worker_main(self, argv):
         started.append(os.nice(0))
 import worker.celery_app, api.db.migrate
 worker.celery_app.get_celery_app = lambda: App()
-cli.schema_ready = lambda *a, **k: True
 base = os.nice(0)
-cli.worker_main(["--pool", "solo"])
-print("nice", started[0] - base)
+cli.main(["worker", "--pool", "solo"])
+print("nice", started[0] - base, "of", 19 - base)
 """
 
 
@@ -30,8 +29,9 @@ def _probe(env: dict[str, str]) -> str:
 
 
 def test_a_worker_is_niced_by_default_before_its_pool_starts(tmp_path):
-    assert _probe({"SEAKEEP_HOME": str(tmp_path)}) == "nice 10"
+    _, added, _, room = _probe({"SEAKEEP_HOME": str(tmp_path)}).split()
+    assert int(added) == min(10, int(room))  # nice saturates at 19
 
 
 def test_worker_nice_zero_leaves_the_priority(tmp_path):
-    assert _probe({"SEAKEEP_HOME": str(tmp_path), "SEAKEEP_WORKER_NICE": "0"}) == "nice 0"
+    assert _probe({"SEAKEEP_HOME": str(tmp_path), "SEAKEEP_WORKER_NICE": "0"}).split()[1] == "0"
