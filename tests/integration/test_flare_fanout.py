@@ -16,7 +16,7 @@ from sqlalchemy import func, select
 
 from api.db.models import Job, LookupChunk, ResultArray
 from api.db.session import session_scope
-from worker_support import Workers, wait_until
+from worker_support import Workers, service_env, wait_until
 
 pytestmark = pytest.mark.integration
 
@@ -41,8 +41,7 @@ def test_fanned_out_flare_study_equals_a_one_process_run_and_both_workers_took_p
     from api.auth.keys import create_key
     from worker.pipeline import run_case
 
-    pool = Workers({"SEAKEEP_DATABASE_URL": settings_pg.database_url, "SEAKEEP_BROKER_URL": settings_pg.broker_url,
-                    "SEAKEEP_QUEUE_NAME": settings_pg.queue_name, "SEAKEEP_HOME": str(tmp_path)}, tmp_path)
+    pool = Workers(service_env(settings_pg, tmp_path), tmp_path)
     with session_scope(settings_pg) as session:
         key = create_key(session, "flare-owner", ["jobs:read", "jobs:write"], "writer")
     headers = {"Authorization": f"Bearer {key}"}

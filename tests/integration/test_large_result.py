@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from worker_support import Workers, wait_until
+from worker_support import Workers, service_env, wait_until
 
 pytestmark = [pytest.mark.integration, pytest.mark.slow]
 
@@ -41,8 +41,7 @@ def vm_hwm_mib(pid: int) -> float:
 
 @pytest.fixture
 def workers(settings_pg, tmp_path):
-    pool = Workers({"SEAKEEP_DATABASE_URL": settings_pg.database_url, "SEAKEEP_BROKER_URL": settings_pg.broker_url,
-                    "SEAKEEP_QUEUE_NAME": settings_pg.queue_name, "SEAKEEP_HOME": str(tmp_path)}, tmp_path)
+    pool = Workers(service_env(settings_pg, tmp_path), tmp_path)
     yield pool
     pool.close()
 

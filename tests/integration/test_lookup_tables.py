@@ -21,7 +21,7 @@ from sqlalchemy import func, select
 from api.db.models import LookupChunk, LookupTable
 from api.db.session import session_scope
 from solver.resistance import RECOMMENDED
-from worker_support import Workers, wait_until
+from worker_support import Workers, service_env, wait_until
 from worker.pipeline import run_case_arrays
 
 pytestmark = pytest.mark.integration
@@ -42,8 +42,7 @@ def built(settings_pg, tmp_path_factory, redis_url):
     from api.auth.keys import create_key
 
     tmp = tmp_path_factory.mktemp("lookup-workers")
-    pool = Workers({"SEAKEEP_DATABASE_URL": settings_pg.database_url, "SEAKEEP_BROKER_URL": settings_pg.broker_url,
-                    "SEAKEEP_QUEUE_NAME": settings_pg.queue_name, "SEAKEEP_HOME": str(tmp), **FAST_HEARTBEATS}, tmp)
+    pool = Workers(service_env(settings_pg, tmp, **FAST_HEARTBEATS), tmp)
     owner = "routing-owner"
     with session_scope(settings_pg) as session:
         writer = create_key(session, owner, ["jobs:read", "jobs:write"], "writer")

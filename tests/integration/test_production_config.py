@@ -21,7 +21,7 @@ from api.db.migrate import current, head, upgrade
 from api.db.session import make_engine
 from api.settings import Settings
 from tests.integration.conftest import PG_SERVER, _admin_connection
-from tests.integration.worker_support import PROJECT_ROOT, Workers
+from tests.integration.worker_support import PROJECT_ROOT, Workers, service_env
 
 pytestmark = pytest.mark.integration
 
@@ -31,8 +31,7 @@ NASTY_PASSWORD = "p@ss:w/rd#1%2? &=+x"
 
 @pytest.fixture
 def workers(settings_pg, tmp_path):
-    pool = Workers({"SEAKEEP_DATABASE_URL": settings_pg.database_url, "SEAKEEP_BROKER_URL": settings_pg.broker_url,
-                    "SEAKEEP_QUEUE_NAME": settings_pg.queue_name, "SEAKEEP_HOME": str(tmp_path)}, tmp_path)
+    pool = Workers(service_env(settings_pg, tmp_path), tmp_path)
     yield pool
     pool.close()
 

@@ -21,7 +21,7 @@ from api.db.models import Job, Result
 from api.db.session import session_scope
 from worker import pipeline
 from worker.tasks import execute_job
-from worker_support import Workers, box_case, slowed, wait_until
+from worker_support import Workers, box_case, service_env, slowed, wait_until
 
 pytestmark = pytest.mark.integration
 
@@ -31,10 +31,7 @@ FINISHED = ("succeeded", "failed", "cancelled")
 
 @pytest.fixture
 def workers(settings_pg, tmp_path):
-    pool = Workers({"SEAKEEP_DATABASE_URL": settings_pg.database_url,
-                    "SEAKEEP_BROKER_URL": settings_pg.broker_url,
-                    "SEAKEEP_QUEUE_NAME": settings_pg.queue_name,
-                    "SEAKEEP_HOME": str(tmp_path), **FAST_HEARTBEATS}, tmp_path)
+    pool = Workers(service_env(settings_pg, tmp_path, **FAST_HEARTBEATS), tmp_path)
     yield pool
     pool.close()
 

@@ -123,6 +123,13 @@ class WorkerProcess:
         self.kill()
 
 
+def service_env(settings: Any, home: Path, **extra: str) -> dict[str, str]:
+    """The ``SEAKEEP_*`` settings of a worker of ``settings``' database, broker and queue, with its
+    own ``home`` (the base environment of :class:`Workers` in the integration tests)."""
+    return {"SEAKEEP_DATABASE_URL": settings.database_url, "SEAKEEP_BROKER_URL": settings.broker_url,
+            "SEAKEEP_QUEUE_NAME": settings.queue_name, "SEAKEEP_HOME": str(home), **extra}
+
+
 class Workers:
     """Starts workers for one test and makes sure each one is gone when the test ends."""
 

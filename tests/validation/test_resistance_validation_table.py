@@ -20,12 +20,12 @@ import numpy as np
 import pytest
 
 from seakeep.hull_files import load_reference_hull
-from solver.generators import wigley
 from solver.hydrostatics import hydrostatics
 from solver.mass import MassProperties
 from solver.resistance import METHODS, RECOMMENDED, added_resistance
 from solver.resistance.recommendation import MEASURED_ERRORS, choose_recommended, markdown_table
 from solver.strip import solve_strip
+from wigley_i_case import added_resistance_of_wigley_i, measured_peak
 
 G = 9.81
 #: +-0.05 around each recorded signed error: a 2D section-grid or 16-32 panel change moves these by
@@ -34,17 +34,8 @@ BAND = 0.05
 
 
 def _wigley_i(validation_dir) -> dict[str, float]:
-    rho = 1000.0
-    measured = next(float(c[5]) for c in (ln.split(",") for ln in
-                    (validation_dir / "wigley" / "journee1992_measured.csv").read_text().splitlines())
-                    if len(c) == 6 and c[0] == "I" and c[2] == "sigma_aw_peak" and c[3] == "0.3")
-    hull = wigley("journee_I")
-    h = hydrostatics(hull, vcg=0.17, rho=rho, g=G)
-    mass = MassProperties(h.displacement, h.lcb, 0.17, 0.105, 0.75, 0.75)
-    omegas = np.sqrt(2 * np.pi * G / (np.linspace(0.5, 2.5, 41) * 3.0))
-    st = solve_strip(hull, mass, speeds=[0.3 * np.sqrt(G * 3.0)], headings_deg=[180.0], omegas=omegas, rho=rho, g=G,
-                     roll_damping={"method": "fraction", "fraction": 0.05})
-    ar = added_resistance(st, hull, rho=rho, g=G)
+    ar = added_resistance_of_wigley_i()
+    measured = measured_peak(validation_dir)
     return {m: float(ar.sigma_aw[m][0, 0].max() / measured - 1.0) for m in METHODS}
 
 

@@ -20,33 +20,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.generators import wigley
-from solver.hydrostatics import hydrostatics
-from solver.mass import MassProperties
-from solver.resistance import added_resistance
-from solver.strip import solve_strip
+from wigley_i_case import RATIOS, added_resistance_of_wigley_i, measured_peak
 
-RHO, G = 1000.0, 9.81
-
-
-def _measured_peak(validation_dir) -> float:
-    for ln in (validation_dir / "wigley" / "journee1992_measured.csv").read_text().splitlines():
-        cells = ln.split(",")
-        if len(cells) == 6 and cells[0] == "I" and cells[2] == "sigma_aw_peak" and cells[3] == "0.3":
-            return float(cells[5])
-    raise AssertionError("Wigley I sigma_aw peak not found")
 
 
 @pytest.fixture(scope="module")
 def wigley_i():
-    hull = wigley("journee_I")
-    h = hydrostatics(hull, vcg=0.17, rho=RHO, g=G)
-    mass = MassProperties(h.displacement, h.lcb, 0.17, 0.105, 0.75, 0.75)
-    ratios = np.linspace(0.5, 2.5, 41)
-    omegas = np.sqrt(2 * np.pi * G / (ratios * 3.0))
-    st = solve_strip(hull, mass, speeds=[0.3 * np.sqrt(G * 3.0)], headings_deg=[180.0], omegas=omegas, rho=RHO, g=G,
-                     roll_damping={"method": "fraction", "fraction": 0.05})
-    return ratios, added_resistance(st, hull, rho=RHO, g=G)
+    return RATIOS, added_resistance_of_wigley_i()
 
 
 # signed error of the peak against 27.6: measured value -+ margin
@@ -62,7 +42,7 @@ BANDS = {
 
 @pytest.mark.parametrize("name", sorted(BANDS))
 def test_peak_error_against_journee_1992(validation_dir, wigley_i, name):
-    measured = _measured_peak(validation_dir)
+    measured = measured_peak(validation_dir)
     ratios, ar = wigley_i
     peak = ar.sigma_aw[name][0, 0].max()
     err = peak / measured - 1
@@ -79,14 +59,8 @@ def test_potential_flow_peaks_lie_near_lambda_equal_1_2_l(wigley_i):
 
 def test_equivalent_wave_gb_peak_error_against_journee_1992(validation_dir):
     # the G&B option of the module docstring: measured +66 % (G&B), +61 % (combined); +-15 points
-    hull = wigley("journee_I")
-    h = hydrostatics(hull, vcg=0.17, rho=RHO, g=G)
-    mass = MassProperties(h.displacement, h.lcb, 0.17, 0.105, 0.75, 0.75)
-    omegas = np.sqrt(2 * np.pi * G / (np.linspace(0.5, 2.5, 41) * 3.0))
-    st = solve_strip(hull, mass, speeds=[0.3 * np.sqrt(G * 3.0)], headings_deg=[180.0], omegas=omegas, rho=RHO, g=G,
-                     roll_damping={"method": "fraction", "fraction": 0.05})
-    ar = added_resistance(st, hull, rho=RHO, g=G, methods=["gerritsma_beukelman", "combined"],
-                          gb_relative_velocity="equivalent_wave")
-    measured = _measured_peak(validation_dir)
+    ar = added_resistance_of_wigley_i(methods=["gerritsma_beukelman", "combined"],
+                                      gb_relative_velocity="equivalent_wave")
+    measured = measured_peak(validation_dir)
     assert ar.sigma_aw["gerritsma_beukelman"][0, 0].max() / measured - 1 == pytest.approx(0.66, abs=0.15)
     assert ar.sigma_aw["combined"][0, 0].max() / measured - 1 == pytest.approx(0.61, abs=0.15)
