@@ -82,6 +82,7 @@ AdminKey = Annotated[Principal, Depends(require("admin"))]
 #: NUL byte, which PostgreSQL refuses in a query parameter, or 5 kB of text) is a 422 naming
 #: the parameter instead of reaching the database.
 ID_PATTERN = r"^[A-Za-z0-9_-]+$"
-JobId = Annotated[str, Path(pattern=ID_PATTERN, max_length=64, description="job id")]
-HullId = Annotated[str, Path(pattern=ID_PATTERN, max_length=64, description="hull id")]
+ID_MAX_LENGTH = 64
+JobId = Annotated[str, Path(pattern=ID_PATTERN, max_length=ID_MAX_LENGTH, description="job id")]
+HullId = Annotated[str, Path(pattern=ID_PATTERN, max_length=ID_MAX_LENGTH, description="hull id")]
 KeyPrefix = Annotated[str, Path(pattern=ID_PATTERN, max_length=32, description="public prefix of the key")]

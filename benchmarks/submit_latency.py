@@ -167,7 +167,7 @@ def main(argv: list[str] | None = None) -> int:
             return doc
 
         bodies = [case(i) for i in range(args.n)]
-        profiler = cProfile.Profile() if args.profile else None
+        profiler = cProfile.Profile(time.process_time) if args.profile else None  # CPU time: waits for the database are not the API's cost
         if profiler:
             async def inline(func, *fargs, **_):  # type: ignore[no-untyped-def]
                 return func(*fargs)

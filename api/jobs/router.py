@@ -6,10 +6,11 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Header, Query, Response
 from fastapi.responses import JSONResponse
 
+from api.lean_route import lean
 from api.deps import JobId, ReadKey, SessionDep, SettingsDep, WriteKey
-from api.jobs import idempotency, service
+from api.jobs import fast, idempotency, service
 from api.jobs.schemas import JobOut, JobPage, JobStatus
-from api.jobs.views import job_out
+from api.jobs.views import POLL_AFTER_S, job_answer, job_out
 from api.openapi_docs import BODY_PROBLEMS, PROBLEM_RESPONSES, location_doc, problem_doc, problems
 from api.pagination import CURSOR_MAX_LENGTH, CURSOR_PATTERN, DEFAULT_LIMIT, MAX_LIMIT
 from api.results import views as result_views
@@ -20,11 +21,13 @@ Kind = Literal["frequency_domain", "time_domain", "flare_study", "lookup_table"]
 
 
 def _answer(status: int, body: dict[str, Any]) -> JSONResponse:
-    return JSONResponse(body, status_code=status, headers={"Location": body["links"]["self"]})
+    return JSONResponse(body, status_code=status, headers=service.answer_headers(body))
 
 
-@router.post(
-    "", status_code=202, response_model=JobOut, summary="Submit a case",
+# The two calls clients make most are lean routes (api.lean_route): the plain successful request is
+# answered by api.jobs.fast, anything else by the function declared here (its OpenAPI, its errors).
+@lean(
+    router, "POST", "", fast.submit, status_code=202, response_model=JobOut, summary="Submit a case",
     description="Queues the case (the v1 case document) and answers 202 with the job and a `Location` "
     "header. An identical case of the same owner that is queued, running or succeeded is returned "
     "instead with 200 and `reused: true`, unless `force: true`. With an `Idempotency-Key` header a "
@@ -50,10 +53,14 @@ def submit_job(
     return _answer(*service.submit(session, who, case, settings, idempotency_key))
 
 
-@router.get("/{job_id}", response_model=JobOut, summary="Get a job (status, progress, attempts, timings)",
-            responses=problems(404, 422))
-def get_job(job_id: JobId, who: ReadKey, session: SessionDep) -> dict[str, Any]:
-    return job_out(service.get(session, who, job_id))
+@lean(router, "GET", "/{job_id}", fast.get, response_model=JobOut,
+      summary="Get a job (status, progress, attempts, timings)",
+      description=f"While the job is queued or running the answer carries `Retry-After: {POLL_AFTER_S}`: "
+      "seconds after which to poll again.", responses=problems(404, 422))
+def get_job(job_id: JobId, who: ReadKey, session: SessionDep, response: Response) -> dict[str, Any]:
+    body, headers = job_answer(service.view(session, who, job_id))
+    response.headers.update(headers)
+    return body
 
 
 @router.get("", response_model=JobPage, summary="List jobs (newest first)", responses=problems(400, 422))

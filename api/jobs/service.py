@@ -7,7 +7,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from sqlalchemy import insert, select, text, update
+from sqlalchemy import bindparam, exists, insert, select, text, update
 from sqlalchemy.orm import Session
 from sqlalchemy.orm.attributes import set_committed_value
 
@@ -16,8 +16,7 @@ from api.db.models import Job, Result, new_id, utcnow
 from api.hulls import service as hulls
 from api.jobs import idempotency
 from api.jobs.inline import _checked, inline_spec  # noqa: F401 - inline_spec: part of this service
-from api.jobs.schemas import JobOut
-from api.jobs.views import job_out
+from api.jobs.views import job_body, job_out, poll_headers
 from api.db.session import EncodedJSON
 from api.jsonutil import canonical_json
 from api.pagination import page, paginate
@@ -61,7 +60,10 @@ def _serialise_identical(session: Session, owner: str, digest: str) -> None:
     Idempotency-Key each missed the other and created duplicate jobs."""
     if session.get_bind().dialect.name == "postgresql":
         key = int.from_bytes(hashlib.sha256(f"{owner}\x00{digest}".encode()).digest()[:8], "big", signed=True)
-        session.execute(text("SELECT pg_advisory_xact_lock(:k)"), {"k": key})
+        session.connection().execute(_ADVISORY_LOCK, {"k": key})
+
+
+_ADVISORY_LOCK = text("SELECT pg_advisory_xact_lock(:k)")
 
 
 def build_spec(session: Session, who: Principal, case: CaseIn) -> tuple[dict[str, Any], str | None]:
@@ -79,7 +81,13 @@ def build_spec(session: Session, who: Principal, case: CaseIn) -> tuple[dict[str
 
 def answer_body(job: Job, reused: bool = False) -> dict[str, Any]:
     """The JSON answer of ``POST /v1/jobs`` for ``job`` (what an Idempotency-Key replays)."""
-    return JobOut.model_validate(job_out(job, reused=reused)).model_dump(mode="json")
+    return job_body(job, reused=reused)
+
+
+def answer_headers(body: dict[str, Any]) -> dict[str, str]:
+    """Headers of a ``POST /v1/jobs`` answer ``body``: ``Location``, and ``Retry-After`` (when to
+    poll) while the job is not final."""
+    return {"Location": body["links"]["self"], **poll_headers(body["status"])}
 
 
 def submit(session: Session, who: Principal, case: CaseIn, settings: Settings,
@@ -126,26 +134,30 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
     # encoded once: the hash (jsonutil.spec_hash: the spec has no "force") and the stored row
     spec = EncodedJSON.of(spec, canonical_json(spec))
     digest = hashlib.sha256(spec.text.encode()).hexdigest()
-    if not case.force:
-        _serialise_identical(session, who.owner, digest)
-        earlier = session.scalar(
-            select(Job).where(Job.owner == who.owner, Job.spec_hash == digest, Job.status.in_(REUSABLE),
-                   Job.cancel_requested.is_(False))  # a job being cancelled will not deliver
-            .order_by(Job.created_at.desc()).limit(1))
-        if earlier is not None:
-            body = answer_body(earlier, reused=True)
-            if slot is not None:
-                idempotency.record(session, slot, earlier.id, 200, body)
-            session.commit()  # ends the transaction: releases the advisory lock
-            return 200, body, None
     values = dict(id=new_id(), owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
                   progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
                   cancel_requested=False, spec=spec, spec_hash=digest, hull_id=hull_id, created_at=utcnow(),
                   idempotency_key=key)
-    # a Core INSERT of the values known here, not the ORM's unit of work (its flush cost ~1 ms of
+    connection = session.connection()
+    if not case.force:
+        _serialise_identical(session, who.owner, digest)
+        # the reuse check and the insert in one statement (the lock above makes it atomic against
+        # an identical concurrent submission); the earlier job is read only when there is one
+        if connection.execute(_INSERT_UNLESS_REUSABLE, values).rowcount == 0:
+            earlier = session.scalar(select(Job).where(*_reusable(who.owner, digest))
+                                     .order_by(Job.created_at.desc()).limit(1))
+            if earlier is not None:
+                body = answer_body(earlier, reused=True)
+                if slot is not None:
+                    idempotency.record(session, slot, earlier.id, 200, body)
+                session.commit()  # ends the transaction: releases the advisory lock
+                return 200, body, None
+            connection.execute(_INSERT_JOB, values)  # it stopped being reusable in between
+    else:
+        connection.execute(_INSERT_JOB, values)
+    # Core INSERTs of the values known here, not the ORM's unit of work (its flush cost ~1 ms of
     # API CPU a POST, docs/BENCHMARKS.md); the Job object, never added to the session, carries
     # them to the answer
-    session.execute(_INSERT_JOB, values)
     job = Job(**values)
     body: dict[str, Any] = {}  # the answer is made once the job is sent (_send)
     if slot is not None:
@@ -155,25 +167,49 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
     return 202, body, job
 
 
-_INSERT_JOB = insert(Job.__table__)
+def _reusable(owner: Any, digest: Any) -> tuple[Any, ...]:
+    """Conditions of an earlier job of ``owner`` with spec hash ``digest`` that answers a new
+    identical submission (values or bound parameters)."""
+    return (Job.owner == owner, Job.spec_hash == digest, Job.status.in_(REUSABLE),
+            Job.cancel_requested.is_(False))  # a job being cancelled will not deliver
+
+
+_JOBS = Job.__table__
+_INSERT_JOB = insert(_JOBS)
+#: The columns a submission writes (the others keep their null / server defaults).
+_INSERTED = ("id", "owner", "kind", "status", "progress", "progress_message", "attempts", "max_attempts",
+             "cancel_requested", "spec", "spec_hash", "hull_id", "created_at", "idempotency_key")
+#: INSERT ... SELECT <the values> WHERE NOT EXISTS (a reusable identical job): built once, so each
+#: execution is a hit of SQLAlchemy's compiled cache; the parameters are the insert's values.
+_INSERT_UNLESS_REUSABLE = insert(_JOBS).from_select(
+    _INSERTED,
+    select(*(bindparam(name, type_=_JOBS.c[name].type) for name in _INSERTED))
+    .where(~exists().where(*_reusable(bindparam("owner"), bindparam("spec_hash"))))
+).execution_options(preserve_rowcount=True)  # an INSERT's rowcount is not kept by default
 
 #: Job columns that change after the insert (by this request, a worker or the sweeper)
 LIVE_COLUMNS = (Job.status, Job.progress, Job.progress_message, Job.attempts, Job.worker, Job.heartbeat_at,
                 Job.enqueued_at, Job.started_at, Job.finished_at, Job.error, Job.cancel_requested)
 
 
+#: The enqueue's record (prebuilt, as the inserts): the send's time, or the broker-down message; the
+#: columns a worker or the sweeper may have changed meanwhile come back with the UPDATE (no SELECT
+#: of the row, and of its spec, for the answer).
+_SENT = (update(Job).where(Job.id == bindparam("job_id"), Job.enqueued_at.is_(None))
+         .values(enqueued_at=bindparam("now")).returning(*LIVE_COLUMNS))
+_NOT_SENT = (update(Job).where(Job.id == bindparam("job_id"), Job.status == "queued")
+             .values(progress_message=BROKER_DOWN_MESSAGE).returning(*LIVE_COLUMNS))
+_LIVE = select(*LIVE_COLUMNS).where(Job.id == bindparam("job_id"))
+
+
 def _send(session: Session, job: Job, settings: Settings, key: str | None, body: dict[str, Any]) -> dict[str, Any]:
     """Hand the committed ``job`` to the broker and record that; the answer to send."""
     failure = enqueue(job.id, settings)
-    if failure is None:
-        change = update(Job).where(Job.id == job.id, Job.enqueued_at.is_(None)).values(enqueued_at=utcnow())
-    else:
-        change = update(Job).where(Job.id == job.id, Job.status == "queued").values(progress_message=BROKER_DOWN_MESSAGE)
-    # the columns a worker or the sweeper may have changed meanwhile come back with the UPDATE:
-    # no SELECT of the row (and of its spec) for the answer
-    row = session.execute(change.returning(*LIVE_COLUMNS)).one_or_none()
+    connection = session.connection()
+    row = connection.execute(*((_SENT, {"job_id": job.id, "now": utcnow()}) if failure is None
+                               else (_NOT_SENT, {"job_id": job.id}))).one_or_none()
     if row is None:  # the row had moved on (enqueued by the sweeper, claimed): read it
-        row = session.execute(select(*LIVE_COLUMNS).where(Job.id == job.id)).one()
+        row = connection.execute(_LIVE, {"job_id": job.id}).one()
     for column, value in zip(LIVE_COLUMNS, row):
         set_committed_value(job, column.key, value)
     body = answer_body(job)
@@ -181,6 +217,21 @@ def _send(session: Session, job: Job, settings: Settings, key: str | None, body:
         idempotency.refresh_answer(session, job.owner, key, job.id, body)
     session.commit()
     return body
+
+
+#: What a job's answer shows (``api.jobs.views.job_out``): every column but the spec, whose 13 kB
+#: of JSON a status call would otherwise decode each time.
+VIEW_COLUMNS = (Job.id, Job.owner, Job.kind, Job.max_attempts, Job.spec_hash, Job.hull_id, Job.created_at,
+                *LIVE_COLUMNS)
+
+
+def view(session: Session, who: Principal, job_id: str) -> Any:
+    """The answer's columns of job ``job_id`` (a row with the ``Job`` attribute names); 404 when
+    the caller cannot see it."""
+    row = session.execute(hulls.visible(select(*VIEW_COLUMNS).where(Job.id == job_id), Job, who)).one_or_none()
+    if row is None:
+        raise Problem(404, f"no job {job_id!r}", slug="not-found")
+    return row
 
 
 def get(session: Session, who: Principal, job_id: str) -> Job:
