@@ -16,14 +16,13 @@ sea states, points     85-95 %   :mod:`solver.seastates`
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import time
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from api.jsonutil import spec_hash  # noqa: F401 - one canonical form for reuse and provenance
 from seakeep import __version__
 from solver.errors import SolverError, require_finite
 from solver.hull import Hull, hull_from_dict
@@ -45,13 +44,6 @@ SECTION_CACHE = SectionCache(max_entries=64)
 
 class Cancelled(Exception):
     """Raised by a progress callback to stop a run at its next checkpoint."""
-
-
-def spec_hash(spec: dict[str, Any]) -> str:
-    """sha256 of the canonical JSON of a case (``force`` excluded: it is not part of the question)."""
-    canonical = {k: v for k, v in spec.items() if k != "force"}
-    text = json.dumps(canonical, sort_keys=True, separators=(",", ":"), allow_nan=False)
-    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _scaled(progress: Progress, start: float, end: float) -> Progress:

@@ -18,7 +18,7 @@ from api.jobs import idempotency
 from api.jobs.inline import _checked, inline_spec  # noqa: F401 - inline_spec: part of this service
 from api.jobs.views import job_body, job_out, poll_headers
 from api.db.session import EncodedJSON
-from api.jsonutil import canonical_json
+from api.jsonutil import spec_json
 from api.pagination import page, paginate
 from api.problems import Problem, invalid
 from api.queue import enqueue
@@ -131,8 +131,8 @@ def _submit_once(session: Session, who: Principal, case: CaseIn, settings: Setti
             session.commit()
             return 202, body, None
     spec, hull_id = build_spec(session, who, case)
-    # encoded once: the hash (jsonutil.spec_hash: the spec has no "force") and the stored row
-    spec = EncodedJSON.of(spec, canonical_json(spec))
+    # encoded once (jsonutil.spec_json): the hash (= jsonutil.spec_hash: the spec has no "force") and the stored row
+    spec = EncodedJSON.of(spec, spec_json(spec))
     digest = hashlib.sha256(spec.text.encode()).hexdigest()
     values = dict(id=new_id(), owner=who.owner, kind=case.analysis.kind, status="queued", progress=0.0,
                   progress_message="queued", attempts=0, max_attempts=settings.max_attempts,
