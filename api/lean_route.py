@@ -44,12 +44,11 @@ class LeanRoute(APIRoute):
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         declared = super().get_route_handler()
-        fast = type(self).fast
-        if fast is None:
-            return declared
+        route_class = type(self)  # its fast function is looked up per request (a test may replace it)
 
         async def handler(request: Request) -> Response:
-            answer = await fast(request)
+            fast = route_class.fast
+            answer = None if fast is None else await fast(request)
             return answer if answer is not None else await declared(request)
 
         return handler

@@ -30,11 +30,11 @@ from api.settings import Settings
 
 CASE = json.loads((Path(__file__).resolve().parents[2] / "examples" / "wigley3-case.json").read_text())
 
-#: Statements of one POST once the key is verified (cached), on SQLite: the reuse SELECT, the
-#: job INSERT and the enqueue's UPDATE ... RETURNING; with a key also the key's SELECT, INSERT
-#: and the UPDATE of its recorded answer.
-UNKEYED_MAX_STATEMENTS = 3
-KEYED_MAX_STATEMENTS = 6
+#: Statements of one POST once the key is verified (cached), on SQLite: the job's INSERT ...
+#: SELECT ... WHERE NOT EXISTS (the reuse check and the insert in one) and the enqueue's UPDATE ...
+#: RETURNING; with a key also the key's SELECT, INSERT and the UPDATE of its recorded answer.
+UNKEYED_MAX_STATEMENTS = 2
+KEYED_MAX_STATEMENTS = 5
 
 
 def count_calls(engine: Any) -> Callable[[], dict[str, int]]:
@@ -164,3 +164,50 @@ def test_a_job_claimed_before_the_enqueue_update_is_answered_as_it_is(app_on_sql
     assert (body["status"], body["worker"], body["attempts"]) == ("running", "w-1", 1)
     assert body["timings"]["enqueued_at"] is not None and body["timings"]["started_at"] is not None
     assert client.get(f"/v1/jobs/{body['id']}", headers=auth).json()["status"] == "running"
+
+
+def test_the_fast_path_answers_as_the_declared_route(app_on_sqlite, monkeypatch):
+    """POST and GET /v1/jobs go to api.jobs.fast first (a key verified lately, a body that
+    validates); the same requests through the declared FastAPI route give the same answers."""
+    from api.jobs.router import router
+    from api.lean_route import LeanRoute
+
+    client, auth, _ = app_on_sqlite
+    client.get("/v1/jobs", headers=auth)  # verifies (and caches) the key: the fast paths take it
+    served: list[str] = []
+    for route in router.routes:
+        if isinstance(route, LeanRoute):
+            real, name = route.fast, route.name
+
+            async def spy(request, real=real, name=name):  # type: ignore[no-untyped-def]
+                answer = await real(request)
+                served.append(name if answer is not None else f"{name}: declared")
+                return answer
+
+            monkeypatch.setattr(type(route), "fast", staticmethod(spy))
+    first = client.post("/v1/jobs", json=case(1.5), headers=auth)
+    polled = client.get(first.headers["Location"], headers=auth)
+    bad = client.post("/v1/jobs", json={**case(1.6), "hull": {}}, headers=auth)
+    unknown = client.get(first.headers["Location"], headers={"Authorization": "Bearer sk_x_y"})
+    assert served == ["submit_job", "get_job", "submit_job: declared", "get_job: declared"]
+    assert bad.status_code == 422 and bad.json()["errors"][0]["pointer"].startswith("/hull")
+    assert unknown.status_code == 401  # an unknown key: the declared route's answer
+    assert first.status_code == 202 and polled.status_code == 200
+    assert polled.json() == {**first.json(), "reused": False}
+    assert first.headers["Retry-After"] == polled.headers["Retry-After"] == "1"  # queued: poll again in 1 s
+
+
+def test_a_final_job_has_no_retry_after(app_on_sqlite):
+    from sqlalchemy import update
+
+    from api.db.models import utcnow
+    from api.jobs.views import POLL_AFTER_S
+
+    client, auth, settings = app_on_sqlite
+    job = client.post("/v1/jobs", json=case(1.7), headers=auth)
+    assert job.headers["Retry-After"] == str(POLL_AFTER_S)
+    with session_scope(settings) as session:
+        session.execute(update(Job).where(Job.id == job.json()["id"]).values(status="failed", finished_at=utcnow()))
+    answer = client.get(job.headers["Location"], headers=auth)
+    assert answer.status_code == 200 and answer.json()["status"] == "failed"
+    assert "Retry-After" not in answer.headers  # final: nothing to poll for
