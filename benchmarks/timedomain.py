@@ -169,7 +169,7 @@ def _sensitivity(fang, case: dict) -> None:
                                 g=G, solve_reach=False)
             lin = linear_response(model, without=without)
             out.append(f"{abs(lin.heave):.3f} / {abs(lin.pitch) / (w**2 / G):.3f}")
-        print(f"  {label:44s} C_W {hs.cw:.3f} | " + " | ".join(out))
+        print(f"  {label:50s} C_W {hs.cw:.3f} | " + " | ".join(out))
 
     print("sensitivity (linear strip model = our frequency domain; heave/a / pitch/(ak) at "
           + ", ".join(f"{w} rad/s" for w in case["omegas"]) + "); paper FD 0.97/1.12, 1.02/1.09, 0.19/0.26")
@@ -184,6 +184,18 @@ def _sensitivity(fang, case: dict) -> None:
             hull=parametric_hull(lpp, beam, draft, cb=cb, cm=cb / cp, lcb=lcb, depth=depth, sigma_end=se))
     for term in LINEAR_TERMS:
         row(f"without {term}", without=(term,))
+    # a second likeness from a real container form: the S175 (ITTC; C_B 0.570, C_M 0.966 as the
+    # paper's C_B / C_P) scaled affinely to the paper's L, B, T, which keeps its coefficients and
+    # its LCB fraction (1.5 % L aft of midship, where the paper's LCG is 0.2 % L forward)
+    from seakeep.hull_files import load_reference_hull
+    from solver.hull import Station, build_hull
+
+    s175, _ = load_reference_hull("s175", _validation_dir())
+    scale = (lpp / s175.lpp, beam / hydrostatics(s175, vcg=0.0, rho=RHO, g=G).bwl, draft / s175.draft)
+    scaled = build_hull("s175-scaled", lpp, draft, 0.0, [
+        Station(s.x * scale[0], np.asarray(s.y) * scale[1], np.asarray(s.z) * scale[2]) for s in s175.stations])
+    hs = hydrostatics(scaled, vcg=0.0, rho=RHO, g=G)
+    row(f"S175 scaled to L, B, T (C_B {hs.cb:.3f}, LCB {hs.lcb - lpp / 2:+.2f} m)", hull=scaled)
 
 
 def _fang2013() -> None:
