@@ -30,7 +30,7 @@ from fastapi.routing import APIRoute, APIRouter
 from sqlalchemy.orm import Session
 
 from api.auth.keys import Principal, cached_principal
-from api.db.session import request_session, transaction
+from api.db.session import AUTOCOMMIT, request_session, transaction
 
 T = TypeVar("T")
 E = TypeVar("E", bound=Callable[..., Any])
@@ -83,13 +83,20 @@ def bearer_principal(request: Request, scope: str) -> Principal | None:
     return principal if principal is not None and principal.has(scope) else None
 
 
-async def in_session(request: Request, work: Callable[[Session], T]) -> T:
+async def in_session(request: Request, work: Callable[[Session], T], *, autocommit: bool = False) -> T:
     """``work(session)`` on a thread of anyio's pool, in the request's one session (committed when
-    ``work`` returns, rolled back when it raises): one thread hand-off for all the database work."""
+    ``work`` returns, rolled back when it raises): one thread hand-off for all the database work.
+
+    ``autocommit``: each statement commits by itself (no BEGIN and COMMIT round trips), for work
+    that is a single statement, e.g. a read. On a machine whose cores are busy (workers solving)
+    every round trip waits to be scheduled twice, the database's process and this one, so a
+    request costs about as many scheduling delays as it has round trips (docs/BENCHMARKS.md)."""
     make = request.app.state.sessionmaker
 
     def run() -> T:
         with transaction(lambda: request_session(make)) as session:
+            if autocommit:
+                session.connection(execution_options=AUTOCOMMIT)
             return work(session)
 
     return await to_thread.run_sync(run)

@@ -9,15 +9,24 @@ Starts its own stack on this machine and tears it down at the end (bounded in ti
 - ``seakeep serve --no-worker`` (uvicorn) on a free loopback port and ``--workers`` Celery
   workers (``seakeep worker --pool solo``), each a process this script started and stops by pid.
 
-Then, for each mode (without and with ``Idempotency-Key``), ``--clients`` asyncio clients
-(httpx.AsyncClient) submit ``--jobs`` distinct tiny Wigley cases (``POST /v1/jobs``), each
-followed by a status call (``GET /v1/jobs/{id}``); with a key every POST is sent a second time
-(a client retry, which must replay the same job). Afterwards every job is polled until it is
-final. Printed: throughput and p50/p99 latency of the submit and status calls, the answers'
-status codes, and the check that no job was lost or doubled (one ``jobs`` row per case body and
-per key, every job succeeded). Measures; never passes or fails.
+Then, for each mode (without and with ``Idempotency-Key``; with a key every POST is sent a
+second time, a client retry that must replay the same job), ``--clients`` asyncio clients
+(httpx.AsyncClient) submit ``--jobs`` distinct tiny Wigley cases in one of two client models:
 
-    .venv/bin/python benchmarks/load.py [--clients 20] [--jobs 200] [--workers 2]
+- ``--model poll`` (default; the model of issue 13's latency targets): each client submits a
+  case, polls its status (``GET /v1/jobs/{id}``) at the ``Retry-After`` the API sends with a job
+  that is not final (1 s; ``--poll-interval`` to set another) until it is final, then submits its
+  next case. The request rate is then what 20 such users offer, well below what the API can serve.
+- ``--model saturate``: each POST followed at once by one GET, back to back, no think time; the
+  jobs are polled until final afterwards. A saturated closed loop: by Little's law every call's
+  latency is then clients / throughput, whatever the code does, so its latencies say how fast the
+  API drains a burst (its throughput), not what a user waits under normal load.
+
+Printed: per call the count, rate, p50/p99/max latency and status codes, the offered request rate,
+and the check that no job was lost or doubled (one ``jobs`` row per case body and per key, every
+job succeeded with one result). Measures; never passes or fails.
+
+    .venv/bin/python benchmarks/load.py [--clients 20] [--jobs 200] [--workers 2] [--model poll|saturate]
 """
 from __future__ import annotations
 
@@ -34,6 +43,7 @@ import sys
 import tempfile
 import time
 import uuid
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -83,6 +93,7 @@ class Stack:
     redis_url: str
     n_workers: int
     api_workers: int = 1
+    idle_workers: bool = False
     name: str = field(default_factory=lambda: uuid.uuid4().hex[:10])
     procs: list[subprocess.Popen[bytes]] = field(default_factory=list)
     logs: Path = field(default_factory=lambda: Path(tempfile.mkdtemp(prefix="seakeep-load-")))
@@ -123,6 +134,8 @@ class Stack:
         for n in range(self.n_workers):
             self._spawn([sys.executable, "-m", "seakeep.cli", "worker", "--pool", "solo", "--concurrency", "1",
                          "--loglevel", "warning", "--hostname", f"bench{n}-{self.name}@%h"], f"worker-{n}")
+            if self.idle_workers:  # before the worker starts its threads: they inherit the policy
+                os.sched_setscheduler(self.procs[-1].pid, os.SCHED_IDLE, os.sched_param(0))
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
             try:
@@ -136,9 +149,12 @@ class Stack:
         raise SystemExit(f"the API did not become ready; logs in {self.logs}")
 
     def _spawn(self, argv: list[str], name: str) -> None:
+        # A process group of its own (killed as a group), not a session: with the kernel's
+        # sched_autogroup_enabled=1 a new session is a scheduling group of its own, and the
+        # workers' nice (SEAKEEP_WORKER_NICE) would not lower them against the API across groups.
         log = open(self.logs / f"{name}.log", "ab")  # noqa: SIM115 - lives as long as the process
         self.procs.append(subprocess.Popen(argv, cwd=ROOT, env=self.env(), stdout=log, stderr=subprocess.STDOUT,
-                                           stdin=subprocess.DEVNULL, start_new_session=True))
+                                           stdin=subprocess.DEVNULL, process_group=0))
 
     def rows(self, sql: str) -> list[tuple[Any, ...]]:
         with psycopg.connect(self.database_url.replace("+psycopg", "")) as conn:
@@ -191,38 +207,83 @@ async def timed(calls: Calls, request: Any) -> httpx.Response | None:
     return response
 
 
-async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
-                   deadline: float) -> tuple[Calls, Calls, float, dict[str, str]]:
-    """Submit ``n_jobs`` cases from ``n_clients`` clients, each POST followed by a GET."""
-    post, get = Calls(), Calls()
-    ids: dict[str, str] = {}  # case tag -> job id of its first answer
+async def submit(http: httpx.AsyncClient, post: Calls, mode: str, i: int, ids: dict[str, str]) -> httpx.Response | None:
+    """POST case ``i`` (keyed mode: with an Idempotency-Key, then once more as a client retry that
+    must replay the same job); its accepted answer, recorded in ``ids``, or None."""
+    tag = f"{mode}-{i}"
+    body = tiny_wigley(tag)
+    headers = {"Idempotency-Key": f"bench-{tag}"} if mode == "keyed" else {}
+    response = await timed(post, http.post("/v1/jobs", json=body, headers=headers))
+    if response is None or response.status_code not in (200, 202):
+        return None
+    ids[tag] = response.json()["id"]
+    if mode == "keyed":  # a client retry of the same request: must replay the same job
+        again = await timed(post, http.post("/v1/jobs", json=copy.deepcopy(body), headers=headers))
+        if again is not None and again.status_code in (200, 202) and again.json()["id"] != ids[tag]:
+            ids[tag + "-retry"] = again.json()["id"]
+    return response
+
+
+async def run_clients(base: str, key: str, n_clients: int, n_jobs: int, deadline: float,
+                      one_case: Callable[[httpx.AsyncClient, int], Awaitable[None]]) -> float:
+    """``n_clients`` clients, each taking the next of cases 0..``n_jobs``-1 and running
+    ``one_case(http, i)`` for it until none is left (or the deadline); the wall time, s."""
     work = asyncio.Queue[int]()
     for i in range(n_jobs):
         work.put_nowait(i)
 
     async def client(http: httpx.AsyncClient) -> None:
         while not work.empty() and time.monotonic() < deadline:
-            i = work.get_nowait()
-            tag = f"{mode}-{i}"
-            body = tiny_wigley(tag)
-            headers = {"Idempotency-Key": f"bench-{tag}"} if mode == "keyed" else {}
-            response = await timed(post, http.post("/v1/jobs", json=body, headers=headers))
-            if response is None or response.status_code not in (200, 202):
-                continue
-            ids[tag] = response.json()["id"]
-            if mode == "keyed":  # a client retry of the same request: must replay the same job
-                again = await timed(post, http.post("/v1/jobs", json=copy.deepcopy(body), headers=headers))
-                if again is not None and again.status_code in (200, 202) and again.json()["id"] != ids[tag]:
-                    ids[tag + "-retry"] = again.json()["id"]
-            await timed(get, http.get(f"/v1/jobs/{ids[tag]}"))
+            await one_case(http, work.get_nowait())
 
     limits = httpx.Limits(max_connections=n_clients, max_keepalive_connections=n_clients)
     async with httpx.AsyncClient(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=60,
                                  limits=limits) as http:
         start = time.perf_counter()
         await asyncio.gather(*(client(http) for _ in range(n_clients)))
-        wall = time.perf_counter() - start
+        return time.perf_counter() - start
+
+
+async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
+                   deadline: float) -> tuple[Calls, Calls, float, dict[str, str]]:
+    """Saturation: ``n_clients`` clients submit ``n_jobs`` cases back to back, each POST followed
+    by one GET, no think time (a closed loop: every call waits for all the others')."""
+    post, get = Calls(), Calls()
+    ids: dict[str, str] = {}  # case tag -> job id of its first answer
+
+    async def one_case(http: httpx.AsyncClient, i: int) -> None:
+        response = await submit(http, post, mode, i, ids)
+        if response is not None:
+            await timed(get, http.get(f"/v1/jobs/{response.json()['id']}"))
+
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case)
     return post, get, wall, ids
+
+
+async def run_polling(base: str, key: str, mode: str, n_clients: int, n_jobs: int, deadline: float,
+                      interval: float | None) -> tuple[Calls, Calls, float, dict[str, str], dict[str, str]]:
+    """The client model of the targets: each of ``n_clients`` clients submits a case, polls its
+    status every ``interval`` s (None: the ``Retry-After`` the API sends with a job that is not
+    final, else 0.5 s) until it is final, then submits the next; ``n_jobs`` cases in all.
+    Returns the POST and GET calls, the wall time, the ids and each job's last status."""
+    post, get = Calls(), Calls()
+    ids: dict[str, str] = {}
+    status: dict[str, str] = {}
+
+    async def one_case(http: httpx.AsyncClient, i: int) -> None:
+        response = await submit(http, post, mode, i, ids)
+        if response is None:
+            return
+        job = response.json()
+        while job["status"] not in FINAL and time.monotonic() < deadline:
+            await asyncio.sleep(interval if interval is not None else float(response.headers.get("Retry-After", 0.5)))
+            polled = await timed(get, http.get(f"/v1/jobs/{job['id']}"))
+            if polled is not None and polled.status_code == 200:
+                response, job = polled, polled.json()
+        status[job["id"]] = job["status"]
+
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case)
+    return post, get, wall, ids, status
 
 
 async def wait_final(base: str, key: str, ids: list[str], deadline: float, n_clients: int) -> tuple[Calls, dict[str, str]]:
@@ -247,6 +308,41 @@ async def wait_final(base: str, key: str, ids: list[str], deadline: float, n_cli
 
 # --- the report -------------------------------------------------------------------------------
 
+#: The API's request-latency histogram (api.health.metrics), as scraped from /metrics.
+HISTOGRAM = "seakeep_http_request_duration_seconds_bucket"
+SERVER_ROUTES = (("POST", "/v1/jobs"), ("GET", "/v1/jobs/{job_id}"))
+
+
+def server_buckets(base: str) -> dict[tuple[str, str, float], float]:
+    """Cumulative counts of the API's own latency histogram per (method, route, upper bound s),
+    all statuses together (one API process: with several, the scrape sees one of them)."""
+    counts: dict[tuple[str, str, float], float] = {}
+    for line in httpx.get(base + "/metrics", timeout=10).text.splitlines():
+        if not line.startswith(HISTOGRAM + "{"):
+            continue
+        labels, value = line[len(HISTOGRAM) + 1:].rsplit("} ", 1)
+        fields = dict(part.split("=", 1) for part in labels.split(","))
+        fields = {k: v.strip('"') for k, v in fields.items()}
+        key = (fields["method"], fields["route"], float(fields["le"]))
+        counts[key] = counts.get(key, 0.0) + float(value)
+    return counts
+
+
+def server_row(before: dict[tuple[str, str, float], float], after: dict[tuple[str, str, float], float]) -> str:
+    """Share of each route's requests the API itself answered within 5, 10, 25, 50 and 250 ms
+    (its histogram's buckets; from the middleware's start to the last byte handed to uvicorn)."""
+    parts = []
+    for method, route in SERVER_ROUTES:
+        delta = {le: after.get((m, r, le), 0.0) - before.get((m, r, le), 0.0)
+                 for (m, r, le) in after if (m, r) == (method, route)}
+        total = delta.get(float("inf"), 0.0)
+        if total:
+            shares = " ".join(f"<={1000 * le:g}ms {100 * delta.get(le, 0.0) / total:.1f}%"
+                              for le in (0.005, 0.01, 0.025, 0.05, 0.25))
+            parts.append(f"{method} {shares}")
+    return "#   in the API (its histogram): " + "; ".join(parts)
+
+
 def quantile(values: list[float], q: float) -> float:
     if not values:
         return float("nan")
@@ -270,30 +366,59 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--api-workers", type=int, default=1, help="API processes, seakeep serve --workers "
                         "(default %(default)s)")
     parser.add_argument("--modes", default="plain,keyed", help="plain, keyed or both (default %(default)s)")
+    parser.add_argument("--model", choices=("poll", "saturate"), default="poll",
+                        help="poll: each client submits, polls until final, then submits the next (the targets' "
+                        "model); saturate: back-to-back POST + GET, no think time (default %(default)s)")
+    parser.add_argument("--idle-workers", action="store_true",
+                        help="run the workers under SCHED_IDLE (Linux): they take only CPU time no other process wants")
+    parser.add_argument("--warmup", type=int, default=20,
+                        help="cases submitted (poll model) before the measured modes, reported apart (default %(default)s)")
+    parser.add_argument("--poll-interval", type=float, default=None,
+                        help="poll model: s between status calls (default: the API's Retry-After)")
     parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
     parser.add_argument("--redis", default="redis://127.0.0.1:6379/14")
     parser.add_argument("--time-limit", type=float, default=300.0, help="whole run bound, s (default %(default)s)")
     args = parser.parse_args(argv)
 
     deadline = time.monotonic() + args.time_limit
-    stack = Stack(args.pg, args.redis, args.workers, api_workers=args.api_workers)
+    stack = Stack(args.pg, args.redis, args.workers, api_workers=args.api_workers, idle_workers=args.idle_workers)
     try:
         key = stack.start()
-        print(f"# {args.clients} clients, {args.jobs} jobs per mode, {args.workers} workers, "
+        print(f"# model {args.model}"
+              + (f" (poll every {args.poll_interval:g} s)" if args.poll_interval else " (poll at Retry-After)"
+                 if args.model == "poll" else "")
+              + f", {args.clients} clients, {args.jobs} jobs per mode, {args.workers} workers, "
               f"{args.api_workers} API process(es), {os.cpu_count()} CPUs, load average "
               f"{os.getloadavg()[0]:.2f} at the start; logs in {stack.logs}")
         print(f"{'call':<22} {'n':>6} {'per s':>8} {'p50 ms':>9} {'p99 ms':>9} {'max ms':>9}  status codes")
         all_ids: dict[str, str] = {}
+        status: dict[str, str] = {}
+        if args.warmup:  # a process just started: connections, caches, the workers' first solves
+            post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, "warmup", args.clients,
+                                                                  args.warmup, deadline, args.poll_interval))
+            all_ids.update(ids)
+            status.update(final)
+            print(row("POST warm-up", post, wall) + "  (not in the figures below)")
+            print(row("GET warm-up", get, wall))
         for mode in args.modes.split(","):
-            post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline))
-            all_ids.update({f"{t}": i for t, i in ids.items()})
+            before = server_buckets(stack.base)
+            if args.model == "poll":
+                post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, mode, args.clients, args.jobs,
+                                                                      deadline, args.poll_interval))
+                status.update(final)
+            else:
+                post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline))
+            all_ids.update(ids)
             print(row(f"POST /v1/jobs {mode}", post, wall))
             print(row(f"GET /v1/jobs/{{id}} {mode}", get, wall))
-        start = time.perf_counter()
-        polls, status = asyncio.run(wait_final(stack.base, key, sorted(set(all_ids.values())), deadline,
-                                               args.clients))
-        print(row("GET while draining", polls, max(time.perf_counter() - start, 1e-9)))
-        print(f"# drained in {time.perf_counter() - start:.1f} s")
+            print(f"# {mode}: offered {(len(post.seconds) + len(get.seconds)) / wall:.1f} requests/s over {wall:.1f} s")
+            print(server_row(before, server_buckets(stack.base)))
+        if args.model == "saturate":  # the clients did not wait for their jobs: poll them until final
+            start = time.perf_counter()
+            polls, status = asyncio.run(wait_final(stack.base, key, sorted(set(all_ids.values())), deadline,
+                                                   args.clients))
+            print(row("GET while draining", polls, max(time.perf_counter() - start, 1e-9)))
+            print(f"# drained in {time.perf_counter() - start:.1f} s")
         report_integrity(stack, args, all_ids, status)
         print(f"# load average {os.getloadavg()[0]:.2f} at the end")
     finally:
@@ -303,7 +428,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def report_integrity(stack: Stack, args: argparse.Namespace, ids: dict[str, str], status: dict[str, str]) -> None:
     """Lost: a job answered 200/202 without a row; doubled: a body or key with more than one row."""
-    expected = args.jobs * len(args.modes.split(","))
+    expected = args.jobs * len(args.modes.split(",")) + args.warmup
     rows = stack.rows("SELECT id, spec->'hull'->>'name', idempotency_key FROM jobs")
     in_db = {job_id for job_id, _, _ in rows}
     per_name: dict[str, int] = {}

@@ -25,6 +25,10 @@ SQLITE_BUSY_TIMEOUT_MS = 15_000
 #: at most ``POOL_SIZE + POOL_MAX_OVERFLOW`` requests at once to the routes that use the database).
 POOL_SIZE = 5
 POOL_MAX_OVERFLOW = 10
+#: Execution options of a connection whose statements each commit by themselves (no BEGIN and
+#: COMMIT round trips: ``session.connection(execution_options=AUTOCOMMIT)`` at the start of a
+#: transaction); the pool resets the connection's isolation level when it is returned.
+AUTOCOMMIT = {"isolation_level": "AUTOCOMMIT"}
 #: Seconds to wait for a PostgreSQL connection (unless the URL sets ``connect_timeout``).
 PG_CONNECT_TIMEOUT_S = 5
 

@@ -49,6 +49,6 @@ async def get(request: Request) -> Response | None:
     job_id = request.path_params.get("job_id", "")
     if who is None or len(job_id) > ID_MAX_LENGTH or not _ID.fullmatch(job_id):
         return None
-    row = await in_session(request, lambda session: service.view(session, who, job_id))
+    row = await in_session(request, lambda session: service.view(session, who, job_id), autocommit=True)
     body, headers = job_answer(row)
     return json_answer(body, 200, headers)

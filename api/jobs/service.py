@@ -17,7 +17,7 @@ from api.hulls import service as hulls
 from api.jobs import idempotency
 from api.jobs.inline import _checked, inline_spec  # noqa: F401 - inline_spec: part of this service
 from api.jobs.views import job_body, job_out, poll_headers
-from api.db.session import EncodedJSON
+from api.db.session import AUTOCOMMIT, EncodedJSON
 from api.jsonutil import spec_json
 from api.pagination import page, paginate
 from api.problems import Problem, invalid
@@ -205,7 +205,10 @@ _LIVE = select(*LIVE_COLUMNS).where(Job.id == bindparam("job_id"))
 def _send(session: Session, job: Job, settings: Settings, key: str | None, body: dict[str, Any]) -> dict[str, Any]:
     """Hand the committed ``job`` to the broker and record that; the answer to send."""
     failure = enqueue(job.id, settings)
-    connection = session.connection()
+    # each of the statements below is complete by itself (a crash between them leaves what a crash
+    # before them would: the sweeper re-sends, the key replays the first body): autocommit, no
+    # BEGIN and COMMIT round trips
+    connection = session.connection(execution_options=AUTOCOMMIT)
     row = connection.execute(*((_SENT, {"job_id": job.id, "now": utcnow()}) if failure is None
                                else (_NOT_SENT, {"job_id": job.id}))).one_or_none()
     if row is None:  # the row had moved on (enqueued by the sweeper, claimed): read it
