@@ -17,6 +17,8 @@ second time, a client retry that must replay the same job), ``--clients`` asynci
   case, polls its status (``GET /v1/jobs/{id}``) at the ``Retry-After`` the API sends with a job
   that is not final (1 s; ``--poll-interval`` to set another) until it is final, then submits its
   next case. The request rate is then what 20 such users offer, well below what the API can serve.
+  The clients start one after another over ``--ramp`` s (default 1 s; 0: all in the same
+  millisecond, a thundering herd whose first round queues 20 POSTs deep).
 - ``--model saturate``: each POST followed at once by one GET, back to back, no think time; the
   jobs are polled until final afterwards. A saturated closed loop: by Little's law every call's
   latency is then clients / throughput, whatever the code does, so its latencies say how fast the
@@ -26,7 +28,7 @@ Printed: per call the count, rate, p50/p99/max latency and status codes, the off
 and the check that no job was lost or doubled (one ``jobs`` row per case body and per key, every
 job succeeded with one result). Measures; never passes or fails.
 
-    .venv/bin/python benchmarks/load.py [--clients 20] [--jobs 200] [--workers 2] [--model poll|saturate]
+    .venv/bin/python benchmarks/load.py [--clients 20] [--jobs 200] [--workers 2] [--model poll|saturate] [--ramp 1]
 """
 from __future__ import annotations
 
@@ -224,28 +226,52 @@ async def submit(http: httpx.AsyncClient, post: Calls, mode: str, i: int, ids: d
     return response
 
 
+#: Every call's client-side latency includes the time the clients' own event loop (one process, on
+#: the same 2 CPUs as the API) took to get to it; this probe measures that lag so the report can
+#: tell the API's tail from the client's.
+LAG_PROBE_S = 0.01
+CLIENT_LAG = Calls()
+#: Clients start one after another over this many seconds (``--ramp``; locust's spawn rate), as
+#: users do: with all of them starting in the same millisecond every call of the first round
+#: queues behind the others (20 POSTs at once: the last waits ~20 x 4 ms).
+RAMP_S = 1.0
+
+
+async def probe_lag(lag: Calls) -> None:
+    """Record how late a ``LAG_PROBE_S`` sleep of the clients' event loop wakes, s, until cancelled."""
+    while True:
+        start = time.perf_counter()
+        await asyncio.sleep(LAG_PROBE_S)
+        lag.add(time.perf_counter() - start - LAG_PROBE_S, "lag")
+
+
 async def run_clients(base: str, key: str, n_clients: int, n_jobs: int, deadline: float,
-                      one_case: Callable[[httpx.AsyncClient, int], Awaitable[None]]) -> float:
-    """``n_clients`` clients, each taking the next of cases 0..``n_jobs``-1 and running
-    ``one_case(http, i)`` for it until none is left (or the deadline); the wall time, s."""
+                      one_case: Callable[[httpx.AsyncClient, int], Awaitable[None]], ramp: float) -> float:
+    """``n_clients`` clients, started one after another over ``ramp`` s, each taking the next of cases 0..``n_jobs``-1 and running
+    ``one_case(http, i)`` for it until none is left (or the deadline); the wall time, s.
+    The clients' event-loop lag meanwhile goes to ``CLIENT_LAG``."""
     work = asyncio.Queue[int]()
     for i in range(n_jobs):
         work.put_nowait(i)
 
-    async def client(http: httpx.AsyncClient) -> None:
+    async def client(http: httpx.AsyncClient, k: int) -> None:
+        await asyncio.sleep(ramp * k / n_clients)
         while not work.empty() and time.monotonic() < deadline:
             await one_case(http, work.get_nowait())
 
     limits = httpx.Limits(max_connections=n_clients, max_keepalive_connections=n_clients)
     async with httpx.AsyncClient(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=60,
                                  limits=limits) as http:
+        probe = asyncio.create_task(probe_lag(CLIENT_LAG))
         start = time.perf_counter()
-        await asyncio.gather(*(client(http) for _ in range(n_clients)))
-        return time.perf_counter() - start
+        await asyncio.gather(*(client(http, k) for k in range(n_clients)))
+        wall = time.perf_counter() - start
+        probe.cancel()
+        return wall
 
 
 async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
-                   deadline: float) -> tuple[Calls, Calls, float, dict[str, str]]:
+                   deadline: float, ramp: float) -> tuple[Calls, Calls, float, dict[str, str]]:
     """Saturation: ``n_clients`` clients submit ``n_jobs`` cases back to back, each POST followed
     by one GET, no think time (a closed loop: every call waits for all the others')."""
     post, get = Calls(), Calls()
@@ -256,12 +282,12 @@ async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
         if response is not None:
             await timed(get, http.get(f"/v1/jobs/{response.json()['id']}"))
 
-    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case)
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp)
     return post, get, wall, ids
 
 
 async def run_polling(base: str, key: str, mode: str, n_clients: int, n_jobs: int, deadline: float,
-                      interval: float | None) -> tuple[Calls, Calls, float, dict[str, str], dict[str, str]]:
+                      interval: float | None, ramp: float) -> tuple[Calls, Calls, float, dict[str, str], dict[str, str]]:
     """The client model of the targets: each of ``n_clients`` clients submits a case, polls its
     status every ``interval`` s (None: the ``Retry-After`` the API sends with a job that is not
     final, else 0.5 s) until it is final, then submits the next; ``n_jobs`` cases in all.
@@ -282,7 +308,7 @@ async def run_polling(base: str, key: str, mode: str, n_clients: int, n_jobs: in
                 response, job = polled, polled.json()
         status[job["id"]] = job["status"]
 
-    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case)
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp)
     return post, get, wall, ids, status
 
 
@@ -375,6 +401,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="cases submitted (poll model) before the measured modes, reported apart (default %(default)s)")
     parser.add_argument("--poll-interval", type=float, default=None,
                         help="poll model: s between status calls (default: the API's Retry-After)")
+    parser.add_argument("--ramp", type=float, default=RAMP_S,
+                        help="s over which the clients start, one after another (0: all at once; default %(default)s)")
     parser.add_argument("--pg", default=os.environ.get("SEAKEEP_TEST_PG_SERVER", "127.0.0.1:5432"))
     parser.add_argument("--redis", default="redis://127.0.0.1:6379/14")
     parser.add_argument("--time-limit", type=float, default=300.0, help="whole run bound, s (default %(default)s)")
@@ -388,31 +416,37 @@ def main(argv: list[str] | None = None) -> int:
               + (f" (poll every {args.poll_interval:g} s)" if args.poll_interval else " (poll at Retry-After)"
                  if args.model == "poll" else "")
               + f", {args.clients} clients, {args.jobs} jobs per mode, {args.workers} workers, "
-              f"{args.api_workers} API process(es), {os.cpu_count()} CPUs, load average "
+              f"{args.api_workers} API process(es), clients started over {args.ramp:g} s, {os.cpu_count()} CPUs, "
+              f"load average "
               f"{os.getloadavg()[0]:.2f} at the start; logs in {stack.logs}")
         print(f"{'call':<22} {'n':>6} {'per s':>8} {'p50 ms':>9} {'p99 ms':>9} {'max ms':>9}  status codes")
         all_ids: dict[str, str] = {}
         status: dict[str, str] = {}
         if args.warmup:  # a process just started: connections, caches, the workers' first solves
             post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, "warmup", args.clients,
-                                                                  args.warmup, deadline, args.poll_interval))
+                                                                  args.warmup, deadline, args.poll_interval, args.ramp))
             all_ids.update(ids)
             status.update(final)
             print(row("POST warm-up", post, wall) + "  (not in the figures below)")
             print(row("GET warm-up", get, wall))
         for mode in args.modes.split(","):
             before = server_buckets(stack.base)
+            CLIENT_LAG.seconds.clear()
             if args.model == "poll":
                 post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, mode, args.clients, args.jobs,
-                                                                      deadline, args.poll_interval))
+                                                                      deadline, args.poll_interval, args.ramp))
                 status.update(final)
             else:
-                post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline))
+                post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline,
+                                                        args.ramp))
             all_ids.update(ids)
             print(row(f"POST /v1/jobs {mode}", post, wall))
             print(row(f"GET /v1/jobs/{{id}} {mode}", get, wall))
             print(f"# {mode}: offered {(len(post.seconds) + len(get.seconds)) / wall:.1f} requests/s over {wall:.1f} s")
             print(server_row(before, server_buckets(stack.base)))
+            print(f"#   the clients' event loop woke late by p50 {1000 * quantile(CLIENT_LAG.seconds, 0.5):.1f} ms, "
+                  f"p99 {1000 * quantile(CLIENT_LAG.seconds, 0.99):.1f} ms, max "
+                  f"{1000 * max(CLIENT_LAG.seconds, default=float('nan')):.1f} ms (part of every call above)")
         if args.model == "saturate":  # the clients did not wait for their jobs: poll them until final
             start = time.perf_counter()
             polls, status = asyncio.run(wait_final(stack.base, key, sorted(set(all_ids.values())), deadline,
