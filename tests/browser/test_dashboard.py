@@ -34,9 +34,13 @@ def container(speeds: list[float], headings: list[float], ratios: list[float], n
 
 #: plots and escaping: 2 speeds x 2 headings x 10 wavelengths, its sea states and points (~1 s)
 SMALL = container([0.0, 5.0], [180, 150], [0.3 + 0.2 * i for i in range(10)], name=XSS)
-#: the progress bar: 6 speeds x 7 headings x 60 wavelengths (~4-10 s on the worker)
-BIG = container([0.0, 2.5, 5.0, 7.5, 10.0, 12.5], [180, 165, 150, 135, 120, 105, 90],
-                [0.2 + 0.05 * i for i in range(60)])
+#: the progress bar: a time-domain run with the section coefficients recomputed at every stage
+#: (~6 s on the worker, progress written every 0.5 s; a frequency-domain grid of this size runs
+#: within one progress write now)
+BIG = {**{k: v for k, v in container([0.0], [180], [1.0]).items() if k != "conditions"},
+       "analysis": {"kind": "time_domain", "options": {
+           "amplitude": 2.0, "omega": 0.5, "heading_deg": 180, "speed": 7.7, "coefficients": "direct",
+           "duration": 20.0, "ramp_periods": 1}}}
 
 
 def _submit(server, case: dict, key: str | None = None) -> str:
@@ -104,6 +108,7 @@ def test_live_list_follows_a_job_from_queued_to_succeeded_without_a_reload(serve
     admin.goto(f"{server.base}/admin/jobs?poll={POLL}")
     admin.evaluate("window.__loaded_once = true")  # gone if the page reloads
     small = _submit(server, SMALL)  # runs first: the big job waits behind it
+    admin.small_job = small  # the job page tests below use it
     big = _submit(server, BIG)
     behind = _submit(server, container([0.0], [180], [0.5, 1.0, 1.5]))  # queued behind the big one
     samples: list[tuple[str, float]] = []
@@ -140,7 +145,6 @@ def test_live_list_follows_a_job_from_queued_to_succeeded_without_a_reload(serve
     assert admin.inner_text(f"tr[data-job-id='{small}'] td.hull") == XSS
     assert admin.dialogs == []
     shot(admin, "jobs")
-    admin.small_job, admin.big_job = small, big
 
 
 def browser_page_of(page):
