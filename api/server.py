@@ -192,7 +192,8 @@ def main(argv: list[str] | None = None) -> int:
         import uvicorn
 
         uvicorn.run("api.app:create_served_app", factory=True, host=args.host, port=args.port,
-                    log_level=settings.log_level, workers=workers, access_log=access_log)
+                    log_level=settings.log_level, workers=workers, access_log=access_log,
+                    timeout_keep_alive=settings.keep_alive_s)
     finally:
         if worker is not None:
             stop_worker(worker)

@@ -109,6 +109,12 @@ class Settings(BaseSettings):
     plot_prerender_s: float = Field(30.0, ge=0, description="time a worker may spend drawing a succeeded job's "
                                     "plots into the plot cache, s, so its job page opens without drawing; 0: "
                                     "none (plots are drawn when first asked for)")
+    keep_alive_s: int = Field(
+        75, ge=1, le=3600, description="how long the API keeps an idle HTTP connection open for its next "
+        "request, s (uvicorn's timeout_keep_alive; uvicorn's own default is 5 s). Keep it longer than the "
+        "idle timeout of the proxy or load balancer in front (AWS ALB and nginx 60 s): the side that reuses "
+        "a connection must give it up first, or a request sent just as the API closes it fails (a 502 from "
+        "the proxy, a ReadError in a pooled client)")
     log_level: str = "info"
 
     @model_validator(mode="after")

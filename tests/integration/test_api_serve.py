@@ -57,11 +57,13 @@ def _children(pid: int) -> list[int]:
     return [int(p) for p in out.split()]
 
 
-def _start_serve(tmp_path: Path) -> tuple[subprocess.Popen[str], str]:
-    """``seakeep serve`` on the embedded default in a fresh SEAKEEP_HOME, once /readyz answers 200."""
+def _start_serve(tmp_path: Path, **settings: str) -> tuple[subprocess.Popen[str], str]:
+    """``seakeep serve`` on the embedded default in a fresh SEAKEEP_HOME, once /readyz answers 200;
+    ``settings``: more SEAKEEP_ variables (name without the prefix)."""
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if not k.startswith("SEAKEEP_")}
     env["SEAKEEP_HOME"] = str(tmp_path / "home")
+    env.update({f"SEAKEEP_{name.upper()}": value for name, value in settings.items()})
     proc = subprocess.Popen([sys.executable, "-m", "seakeep.cli", "serve", "--port", str(port)],
                             cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     base = f"http://127.0.0.1:{port}"
@@ -117,3 +119,40 @@ def test_sigterm_stops_serve_and_its_embedded_worker(tmp_path):
     assert proc.returncode == 128 + signal.SIGTERM, output
     for pid in workers:
         assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()
+
+
+def _idle_then_request(base: str, idle_s: float) -> bool:
+    """Whether a request on one keep-alive connection still gets through after ``idle_s`` of idling."""
+    host, port = base.removeprefix("http://").split(":")
+    request = f"GET /healthz HTTP/1.1\r\nHost: {host}\r\n\r\n".encode()
+    with socket.create_connection((host, int(port)), timeout=5) as conn:
+        reader = conn.makefile("rb")
+
+        def answered() -> bool:
+            conn.sendall(request)
+            status, length = reader.readline(), 0
+            while (line := reader.readline()) not in (b"\r\n", b""):  # headers, until the blank line
+                name, _, value = line.decode().partition(":")
+                if name.lower() == "content-length":
+                    length = int(value)
+            reader.read(length)  # the whole answer: the next one starts at its status line
+            return status.startswith(b"HTTP/1.1 200")
+
+        assert answered()
+        time.sleep(idle_s)
+        try:
+            return answered()
+        except OSError:  # reset by the server
+            return False
+
+
+def test_idle_connections_are_kept_for_the_keep_alive_setting(tmp_path):
+    """SEAKEEP_KEEP_ALIVE_S reaches uvicorn: a connection idle for less is served, one idle for longer
+    is closed by the API (with uvicorn's own 5 s default both would be served)."""
+    proc, base = _start_serve(tmp_path, keep_alive_s="2", embedded_worker="false")
+    try:
+        assert _idle_then_request(base, 0.5)
+        assert not _idle_then_request(base, 3.5)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=30)
