@@ -54,6 +54,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import httpx  # noqa: E402
+import machine_speed  # noqa: E402
 import psycopg  # noqa: E402
 import redis as redis_lib  # noqa: E402
 
@@ -419,6 +420,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{args.api_workers} API process(es), clients started over {args.ramp:g} s, {os.cpu_count()} CPUs, "
               f"load average "
               f"{os.getloadavg()[0]:.2f} at the start; logs in {stack.logs}")
+        print(f"# {machine_speed.describe()}")
         print(f"{'call':<22} {'n':>6} {'per s':>8} {'p50 ms':>9} {'p99 ms':>9} {'max ms':>9}  status codes")
         all_ids: dict[str, str] = {}
         status: dict[str, str] = {}

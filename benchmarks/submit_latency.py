@@ -45,6 +45,7 @@ import httpx  # noqa: E402
 import redis as redis_lib  # noqa: E402
 from sqlalchemy import event  # noqa: E402
 
+import machine_speed  # noqa: E402
 from load import admin_connection, tiny_wigley  # noqa: E402
 
 
@@ -178,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"# {args.n} POSTs of {'the tiny Wigley case' if base_case is None else args.case} "
               f"({len(json.dumps(bodies[0]))} bytes), in process, PostgreSQL + Redis on loopback; "
               f"load average {os.getloadavg()[0]:.2f}")
+        print(f"# {machine_speed.describe()}")
         print("# wall: the whole call (includes the database's and Redis's time, and any other load on the "
               "machine); cpu: this process's CPU time (the app and httpx's in-process client); api cpu: the "
               "app's own CPU time; sql: statements sent; checkouts: pool checkouts (each a pre-ping)")
