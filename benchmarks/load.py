@@ -231,7 +231,6 @@ async def submit(http: httpx.AsyncClient, post: Calls, mode: str, i: int, ids: d
 #: the same 2 CPUs as the API) took to get to it; this probe measures that lag so the report can
 #: tell the API's tail from the client's.
 LAG_PROBE_S = 0.01
-CLIENT_LAG = Calls()
 #: Clients start one after another over this many seconds (``--ramp``; locust's spawn rate), as
 #: users do: with all of them starting in the same millisecond every call of the first round
 #: queues behind the others (20 POSTs at once: the last waits ~20 x 4 ms).
@@ -247,10 +246,11 @@ async def probe_lag(lag: Calls) -> None:
 
 
 async def run_clients(base: str, key: str, n_clients: int, n_jobs: int, deadline: float,
-                      one_case: Callable[[httpx.AsyncClient, int], Awaitable[None]], ramp: float) -> float:
+                      one_case: Callable[[httpx.AsyncClient, int], Awaitable[None]], ramp: float,
+                      lag: Calls) -> float:
     """``n_clients`` clients, started one after another over ``ramp`` s, each taking the next of cases 0..``n_jobs``-1 and running
     ``one_case(http, i)`` for it until none is left (or the deadline); the wall time, s.
-    The clients' event-loop lag meanwhile goes to ``CLIENT_LAG``."""
+    The clients' event-loop lag meanwhile goes to ``lag``."""
     work = asyncio.Queue[int]()
     for i in range(n_jobs):
         work.put_nowait(i)
@@ -263,7 +263,7 @@ async def run_clients(base: str, key: str, n_clients: int, n_jobs: int, deadline
     limits = httpx.Limits(max_connections=n_clients, max_keepalive_connections=n_clients)
     async with httpx.AsyncClient(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=60,
                                  limits=limits) as http:
-        probe = asyncio.create_task(probe_lag(CLIENT_LAG))
+        probe = asyncio.create_task(probe_lag(lag))
         start = time.perf_counter()
         await asyncio.gather(*(client(http, k) for k in range(n_clients)))
         wall = time.perf_counter() - start
@@ -272,7 +272,7 @@ async def run_clients(base: str, key: str, n_clients: int, n_jobs: int, deadline
 
 
 async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
-                   deadline: float, ramp: float) -> tuple[Calls, Calls, float, dict[str, str]]:
+                   deadline: float, ramp: float, lag: Calls) -> tuple[Calls, Calls, float, dict[str, str]]:
     """Saturation: ``n_clients`` clients submit ``n_jobs`` cases back to back, each POST followed
     by one GET, no think time (a closed loop: every call waits for all the others')."""
     post, get = Calls(), Calls()
@@ -283,12 +283,12 @@ async def run_mode(base: str, key: str, mode: str, n_clients: int, n_jobs: int,
         if response is not None:
             await timed(get, http.get(f"/v1/jobs/{response.json()['id']}"))
 
-    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp)
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp, lag)
     return post, get, wall, ids
 
 
 async def run_polling(base: str, key: str, mode: str, n_clients: int, n_jobs: int, deadline: float,
-                      interval: float | None, ramp: float) -> tuple[Calls, Calls, float, dict[str, str], dict[str, str]]:
+                      interval: float | None, ramp: float, lag: Calls) -> tuple[Calls, Calls, float, dict[str, str], dict[str, str]]:
     """The client model of the targets: each of ``n_clients`` clients submits a case, polls its
     status every ``interval`` s (None: the ``Retry-After`` the API sends with a job that is not
     final, else 0.5 s) until it is final, then submits the next; ``n_jobs`` cases in all.
@@ -309,7 +309,7 @@ async def run_polling(base: str, key: str, mode: str, n_clients: int, n_jobs: in
                 response, job = polled, polled.json()
         status[job["id"]] = job["status"]
 
-    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp)
+    wall = await run_clients(base, key, n_clients, n_jobs, deadline, one_case, ramp, lag)
     return post, get, wall, ids, status
 
 
@@ -426,29 +426,30 @@ def main(argv: list[str] | None = None) -> int:
         status: dict[str, str] = {}
         if args.warmup:  # a process just started: connections, caches, the workers' first solves
             post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, "warmup", args.clients,
-                                                                  args.warmup, deadline, args.poll_interval, args.ramp))
+                                                                  args.warmup, deadline, args.poll_interval, args.ramp,
+                                                                  Calls()))
             all_ids.update(ids)
             status.update(final)
             print(row("POST warm-up", post, wall) + "  (not in the figures below)")
             print(row("GET warm-up", get, wall))
         for mode in args.modes.split(","):
             before = server_buckets(stack.base)
-            CLIENT_LAG.seconds.clear()
+            lag = Calls()  # the clients' event-loop lag during this mode
             if args.model == "poll":
                 post, get, wall, ids, final = asyncio.run(run_polling(stack.base, key, mode, args.clients, args.jobs,
-                                                                      deadline, args.poll_interval, args.ramp))
+                                                                      deadline, args.poll_interval, args.ramp, lag))
                 status.update(final)
             else:
                 post, get, wall, ids = asyncio.run(run_mode(stack.base, key, mode, args.clients, args.jobs, deadline,
-                                                        args.ramp))
+                                                        args.ramp, lag))
             all_ids.update(ids)
             print(row(f"POST /v1/jobs {mode}", post, wall))
             print(row(f"GET /v1/jobs/{{id}} {mode}", get, wall))
             print(f"# {mode}: offered {(len(post.seconds) + len(get.seconds)) / wall:.1f} requests/s over {wall:.1f} s")
             print(server_row(before, server_buckets(stack.base)))
-            print(f"#   the clients' event loop woke late by p50 {1000 * quantile(CLIENT_LAG.seconds, 0.5):.1f} ms, "
-                  f"p99 {1000 * quantile(CLIENT_LAG.seconds, 0.99):.1f} ms, max "
-                  f"{1000 * max(CLIENT_LAG.seconds, default=float('nan')):.1f} ms (part of every call above)")
+            print(f"#   the clients' event loop woke late by p50 {1000 * quantile(lag.seconds, 0.5):.1f} ms, "
+                  f"p99 {1000 * quantile(lag.seconds, 0.99):.1f} ms, max "
+                  f"{1000 * max(lag.seconds, default=float('nan')):.1f} ms (part of every call above)")
         if args.model == "saturate":  # the clients did not wait for their jobs: poll them until final
             start = time.perf_counter()
             polls, status = asyncio.run(wait_final(stack.base, key, sorted(set(all_ids.values())), deadline,

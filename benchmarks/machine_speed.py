@@ -7,7 +7,6 @@ the ratio of the loop times before comparing it with one of another run.
 """
 from __future__ import annotations
 
-import os
 import time
 
 #: additions in the reference loop
@@ -27,6 +26,5 @@ def python_loop_ms(repeats: int = 5) -> float:
 
 
 def describe() -> str:
-    """One line: the reference loop's time and the load average."""
-    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    return f"machine: {LOOP_N:.0e}-addition Python loop {python_loop_ms():.0f} ms (best of 5); load average {load}"
+    """One line: the reference loop's time (the benchmarks print the load average on their own line)."""
+    return f"machine: {LOOP_N:.0e}-addition Python loop {python_loop_ms():.0f} ms (best of 5)"

@@ -1,6 +1,7 @@
 """``seakeep serve``: embedded first run just works; other databases must be migrated first."""
 from __future__ import annotations
 
+import http.client
 import os
 import signal
 import socket
@@ -124,26 +125,20 @@ def test_sigterm_stops_serve_and_its_embedded_worker(tmp_path):
 def _idle_then_request(base: str, idle_s: float) -> bool:
     """Whether a request on one keep-alive connection still gets through after ``idle_s`` of idling."""
     host, port = base.removeprefix("http://").split(":")
-    request = f"GET /healthz HTTP/1.1\r\nHost: {host}\r\n\r\n".encode()
-    with socket.create_connection((host, int(port)), timeout=5) as conn:
-        reader = conn.makefile("rb")
-
-        def answered() -> bool:
-            conn.sendall(request)
-            status, length = reader.readline(), 0
-            while (line := reader.readline()) not in (b"\r\n", b""):  # headers, until the blank line
-                name, _, value = line.decode().partition(":")
-                if name.lower() == "content-length":
-                    length = int(value)
-            reader.read(length)  # the whole answer: the next one starts at its status line
-            return status.startswith(b"HTTP/1.1 200")
-
-        assert answered()
+    conn = http.client.HTTPConnection(host, int(port), timeout=5)  # one socket, reused while open
+    try:
+        conn.request("GET", "/healthz")
+        first = conn.getresponse()
+        first.read()
+        assert first.status == 200
         time.sleep(idle_s)
         try:
-            return answered()
-        except OSError:  # reset by the server
+            conn.request("GET", "/healthz")
+            return conn.getresponse().status == 200
+        except (http.client.RemoteDisconnected, ConnectionError):  # closed by the server
             return False
+    finally:
+        conn.close()
 
 
 def test_idle_connections_are_kept_for_the_keep_alive_setting(tmp_path):
